@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+project(partflow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PARTFLOW_NATIVE "Optimise for this machine's CPU (-march=native); off gives a portable binary" OFF)
+option(PARTFLOW_TESTS "Build the tests" ON)
+option(PARTFLOW_BENCH "Build the micro-benchmarks (Google Benchmark)" OFF)
+
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus QUIET)
+find_path(TOMLPP_INCLUDE toml++/toml.h REQUIRED)
+find_path(CLI11_INCLUDE CLI/CLI.hpp REQUIRED)
+
+configure_file(src/partflow/version.hpp.in ${CMAKE_BINARY_DIR}/generated/partflow/version.hpp)
+
+add_library(partflow_core
+  src/partflow/io/config.cpp
+  src/partflow/io/output.cpp
+  src/partflow/contact/contact_parameters.cpp
+  src/partflow/sim/simulation.cpp
+  src/partflow/sim/initial_state.cpp
+  src/partflow/sim/run_case.cpp)
+target_include_directories(partflow_core PUBLIC src ${CMAKE_BINARY_DIR}/generated ${TOMLPP_INCLUDE} ${HDF5_INCLUDE_DIRS})
+target_link_libraries(partflow_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+target_compile_options(partflow_core PUBLIC -Wall -Wextra)
+# toml++ is used header-only so that no shared-library version pinning is needed.
+target_compile_definitions(partflow_core PUBLIC TOML_HEADER_ONLY=1)
+if(PARTFLOW_NATIVE)
+  target_compile_options(partflow_core PUBLIC -march=native)
+endif()
+
+add_executable(partflow src/partflow/cli/main.cpp)
+target_include_directories(partflow PRIVATE ${CLI11_INCLUDE})
+target_link_libraries(partflow PRIVATE partflow_core)
+
+if(PARTFLOW_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PARTFLOW_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,97 @@
+// box/ owns the periodic simple-shear cell: its side lengths, the
+// Lees-Edwards offset of the image layers, wrapping of particles that leave
+// the primary cell and minimum-image separations. It must not know about
+// contacts or particle properties other than position and velocity.
+//
+// Convention (docs/theory.md): the cell is [0, L_x) x [0, L_y) (x [0, L_z)),
+// x is the flow direction, y the gradient direction, velocities are lab-frame
+// and the imposed profile is u_x = gammadot (y - L_y / 2). The image layer
+// above the cell (y + L_y) is displaced by +offset in x and moves at
+// +gammadot L_y relative to the primary cell (Babic et al. 1990, section 2.2
+// and figure 3; Allen & Tildesley 1987, section 8.2). The offset is zero at
+// t = 0 and is kept in [0, L_x).
+#pragma once
+
+#include <cmath>
+
+#include "partflow/core/vec.hpp"
+
+namespace partflow {
+
+template <int Dim>
+class LeesEdwardsBox {
+ public:
+  LeesEdwardsBox() = default;
+  LeesEdwardsBox(Vec<Dim> lengths, double shear_rate) : lengths_(lengths), shear_rate_(shear_rate) {}
+
+  const Vec<Dim>& lengths() const { return lengths_; }
+  double length(int axis) const { return lengths_[axis]; }
+  double shear_rate() const { return shear_rate_; }
+  double volume() const {
+    double v = 1.0;
+    for (int a = 0; a < Dim; ++a) v *= lengths_[a];
+    return v;
+  }
+  /// x displacement of the image layer above the cell, in [0, L_x).
+  double lees_edwards_offset() const { return offset_; }
+  void set_lees_edwards_offset(double offset) { offset_ = wrap_periodic(offset, lengths_[0]); }
+  /// Relative x velocity of the image layer above: V = gammadot L_y (Babic 2.2).
+  double image_velocity() const { return shear_rate_ * lengths_[1]; }
+
+  /// Advance the image layers by one time step.
+  void advance(double dt) { offset_ = wrap_periodic(offset_ + image_velocity() * dt, lengths_[0]); }
+
+  /// Imposed mean velocity at height y: u_x = gammadot (y - L_y/2).
+  double imposed_velocity(double y) const { return shear_rate_ * (y - 0.5 * lengths_[1]); }
+
+  /// Bring a particle that left the primary cell back in. Crossing the top
+  /// (y >= L_y) it re-enters from the layer below: x shifts by -offset and
+  /// v_x by -gammadot L_y; crossing the bottom, the opposite.
+  void wrap(Vec<Dim>& x, Vec<Dim>& v) const {
+    const double ly = lengths_[1];
+    while (x[1] >= ly) {
+      x[1] -= ly;
+      x[0] -= offset_;
+      v[0] -= image_velocity();
+    }
+    while (x[1] < 0.0) {
+      x[1] += ly;
+      x[0] += offset_;
+      v[0] += image_velocity();
+    }
+    for (int a = 0; a < Dim; ++a)
+      if (a != 1) x[a] = wrap_periodic(x[a], lengths_[a]);
+  }
+
+  /// Minimum-image separation r = x_j - x_i and the velocity that j's image
+  /// carries relative to j itself (nonzero only across the y boundary).
+  /// Valid for |r| < min(L)/2, which the neighbor list guarantees.
+  void minimum_image(Vec<Dim>& r, double& image_vx) const {
+    const double ly = lengths_[1];
+    image_vx = 0.0;
+    if (r[1] > 0.5 * ly) {
+      r[1] -= ly;
+      r[0] -= offset_;
+      image_vx = -image_velocity();
+    } else if (r[1] < -0.5 * ly) {
+      r[1] += ly;
+      r[0] += offset_;
+      image_vx = image_velocity();
+    }
+    for (int a = 0; a < Dim; ++a)
+      if (a != 1) r[a] -= lengths_[a] * std::nearbyint(r[a] / lengths_[a]);
+  }
+
+  static double wrap_periodic(double x, double l) {
+    x -= l * std::floor(x / l);
+    if (x >= l) x -= l;  // guards the round-off case floor(x/l) = 0 with x == l
+    return x;
+  }
+
+ private:
+  Vec<Dim> lengths_{};
+  double shear_rate_ = 0.0;
+  double offset_ = 0.0;
+};
+
+}  // namespace partflow

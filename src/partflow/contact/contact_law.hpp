@@ -1,0 +1,62 @@
+// A contact law composed at compile time from a normal elastic law, a
+// viscous normal dashpot and the tangential spring-slider. The force driver
+// (sim/force_compute.hpp) calls evaluate() once per touching pair; nothing
+// here is virtual and nothing allocates.
+#pragma once
+
+#include <cmath>
+#include <variant>
+
+#include "partflow/contact/contact_geometry.hpp"
+#include "partflow/contact/normal_laws.hpp"
+#include "partflow/contact/tangential.hpp"
+
+namespace partflow {
+
+/// Normal dashpot F_d = -f C_n v_n with C_n = 2 zeta_n sqrt(m_eff k). With
+/// m_eff the reduced mass of the pair this gives, for the linear law, the
+/// binary restitution e = exp(-pi zeta_n / sqrt(1 - zeta_n^2)) (Babic eq 7)
+/// and the contact time t_c = pi / sqrt((k/m_eff)(1 - zeta_n^2)) (Babic eq 8
+/// with m_eff = m/2; Campbell eqs 2.1-2.2).
+struct ViscousDashpot {
+  double damping_ratio;  // zeta_n
+  double coefficient(double effective_mass, double stiffness) const {
+    return 2.0 * damping_ratio * std::sqrt(effective_mass * stiffness);
+  }
+};
+
+/// zeta_n from the binary restitution e (Babic eq 7).
+inline double damping_ratio_from_restitution(double restitution) {
+  const double l = std::log(restitution);
+  return -l / std::sqrt(pi * pi + l * l);
+}
+
+template <NormalLaw Normal>
+struct ContactLaw {
+  Normal normal;
+  ViscousDashpot damping;
+  SpringSlider tangential;
+
+  template <int Dim>
+  ContactForce<Dim> evaluate(const ContactGeometry<Dim>& g, double dt, Vec<Dim>& spring) const {
+    ContactForce<Dim> out{};
+    const double f = normal.factor(g.overlap, g.contact_diameter);
+    const double k = normal.stiffness;
+    const double spring_force = f * k * g.overlap;
+    const double cn = f * damping.coefficient(g.effective_mass, k);
+    const double fn = spring_force - cn * g.normal_velocity;
+    out.normal_spring_force = spring_force;
+    out.normal_force = fn;
+    out.normal_damping_power = cn * g.normal_velocity * g.normal_velocity;
+    out.normal_potential_energy = normal.elastic_energy(g.overlap, g.contact_diameter);
+    const double limit = tangential.limit == FrictionLimit::elastic ? spring_force : fn;
+    const Vec<Dim> ft = tangential.evaluate(g, f, k, limit, dt, spring, out);
+    out.force = fn * g.normal + ft;
+    return out;
+  }
+};
+
+/// The run-time choice among the laws, resolved once per step by std::visit.
+using AnyContactLaw = std::variant<ContactLaw<LinearSpring>, ContactLaw<HertzSpring>, ContactLaw<PowerSpring>>;
+
+}  // namespace partflow

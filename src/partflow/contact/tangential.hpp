@@ -1,0 +1,60 @@
+// Tangential spring, optional tangential dashpot and Coulomb slider
+// (Cundall & Strack 1979 as used by Babic et al. 1990 section 2.1, eqs 5-6,
+// and Campbell 2002 figure 1).
+#pragma once
+
+#include "partflow/contact/contact_geometry.hpp"
+
+namespace partflow {
+
+/// Which normal force caps the tangential force, |F_t| <= mu F_lim.
+enum class FrictionLimit {
+  elastic,  // F_lim = spring part f k delta: Babic et al. 1990 eq A22 (mu K_n n)
+  total,    // F_lim = max(spring + dashpot, 0): LAMMPS' and most codes' choice
+};
+
+struct SpringSlider {
+  double stiffness;       // K_s (= tangential_stiffness_ratio * k)
+  double damping_ratio;   // zeta_s: C_s = 2 zeta_s sqrt(m_eff K_n) (Babic eq 6, reduced mass)
+  double friction;        // mu
+  FrictionLimit limit;
+
+  /// Rotate the stored spring into the current tangent plane, keeping its
+  /// length (the contact rolled since the last step), then integrate it by
+  /// qdot dt (Babic eq 5) and apply the slider. `spring` is the pair's history.
+  /// Returns the tangential force on j.
+  template <int Dim>
+  Vec<Dim> evaluate(const ContactGeometry<Dim>& g, double f, double normal_stiffness, double limit_force,
+                    double dt, Vec<Dim>& spring, ContactForce<Dim>& out) const {
+    const double old_length2 = dot(spring, spring);
+    spring -= dot(spring, g.normal) * g.normal;
+    const double new_length2 = dot(spring, spring);
+    if (new_length2 > 0.0 && new_length2 != old_length2) spring *= std::sqrt(old_length2 / new_length2);
+    spring += dt * g.tangential_velocity;
+
+    const double kt = f * stiffness;
+    const double ct = 2.0 * damping_ratio * f * std::sqrt(g.effective_mass * normal_stiffness);
+    Vec<Dim> ft = -(kt * spring) - ct * g.tangential_velocity;
+    const double ft_mag = norm(ft);
+    const double cap = friction * (limit_force > 0.0 ? limit_force : 0.0);
+    if (ft_mag > cap) {
+      // Sliding: the force sits at the Coulomb limit along the trial
+      // direction and the spring is reset to carry exactly that force, with
+      // no tangential damping (Babic section 2.1: "D_s = 0" while sliding).
+      ft = (ft_mag > 0.0 ? cap / ft_mag : 0.0) * ft;
+      if (kt > 0.0) spring = -(1.0 / kt) * ft;
+      out.sliding = true;
+      out.friction_power = -dot(ft, g.tangential_velocity);
+      out.tangential_damping_power = 0.0;
+    } else {
+      out.sliding = false;
+      out.friction_power = 0.0;
+      out.tangential_damping_power = ct * dot(g.tangential_velocity, g.tangential_velocity);
+    }
+    out.tangential_force = norm(ft);
+    out.tangential_potential_energy = 0.5 * kt * dot(spring, spring);
+    return ft;
+  }
+};
+
+}  // namespace partflow

@@ -1,0 +1,101 @@
+// io/config owns the user's input: the TOML schema (every key, its type,
+// default and allowed range), --set overrides, and the one-message errors
+// for bad input. It produces a validated RunConfig; it must not run anything.
+// docs/config.md documents every key defined here.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "partflow/contact/tangential.hpp"
+
+namespace partflow {
+
+/// Bad user input. The message names the source, the key, the value and
+/// what is allowed; the command line turns it into exit code 2.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class NormalModel { linear, hertz, power };
+enum class InitialState { hexagonal, random_grow, file };
+enum class StiffnessSpec { k_star, B, stiffness };
+
+struct SystemConfig {
+  int dimension = 2;
+  std::optional<int> particles;
+  std::optional<double> solid_fraction;
+  double diameter = 1.0;
+  double density = 1.0;
+  std::optional<std::vector<double>> aspect;
+  std::optional<std::vector<double>> box;
+  double polydispersity = 0.0;
+};
+
+struct ContactConfig {
+  NormalModel model = NormalModel::linear;
+  StiffnessSpec stiffness_spec = StiffnessSpec::B;
+  double stiffness_value = 0.0;  // the value of whichever of k_star, B, stiffness was given
+  double restitution = 0.8;
+  double friction = 0.5;
+  double tangential_stiffness_ratio = 0.8;
+  double tangential_damping_ratio = 0.0;
+  FrictionLimit friction_limit = FrictionLimit::elastic;
+  std::optional<double> exponent;
+};
+
+struct RunSection {
+  std::optional<double> strain;
+  std::optional<std::int64_t> steps;
+  double warmup_strain = 0.0;
+  double dt_fraction = 1.0 / 50.0;
+  std::uint64_t seed = 1;
+  InitialState initial = InitialState::hexagonal;
+  double fluctuation = 0.5;
+  double grow_strain = 1.0;
+  std::string initial_file;
+  int threads = 0;
+};
+
+struct OutputConfig {
+  double sample_interval = 0.01;   // strain between samples
+  double snapshot_interval = 0.0;  // strain between snapshots, 0 = none
+  double progress_interval = 2.0;  // seconds between progress lines
+};
+
+struct NeighborConfig {
+  double skin = 0.3;  // in units of the mean diameter
+};
+
+struct RunConfig {
+  SystemConfig system;
+  ContactConfig contact;
+  double shear_rate = 1.0;
+  RunSection run;
+  OutputConfig output;
+  NeighborConfig neighbor;
+  std::string source = "<built-in default>";
+  std::string resolved_toml;  // the complete configuration with defaults filled in
+};
+
+/// The built-in default case: Babic et al. (1990) Table 2, B = 0.01, C = 0.8,
+/// N = 30, a few seconds on one core.
+std::string default_config_toml();
+
+/// Parse TOML text (from `source`, a file name or "<built-in default>"),
+/// apply `overrides` ("section.key=value"), validate, and fill defaults.
+RunConfig load_config(const std::string& toml_text, const std::string& source,
+                      const std::vector<std::string>& overrides);
+
+/// Read a file and call load_config; a missing or unreadable file is a ConfigError.
+RunConfig load_config_file(const std::string& path, const std::vector<std::string>& overrides);
+
+const char* to_string(NormalModel m);
+const char* to_string(InitialState s);
+const char* to_string(FrictionLimit f);
+
+}  // namespace partflow

@@ -1,0 +1,47 @@
+// io/output owns the files a run writes: summary.json (the interface other
+// tools rely on: docs/outputs.md), summary.csv, timeseries.h5 and the
+// resolved config. Every file is written to a temporary name and renamed,
+// so a reader never sees half a file.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "partflow/contact/contact_parameters.hpp"
+#include "partflow/io/config.hpp"
+#include "partflow/measure/time_series.hpp"
+
+namespace partflow {
+
+struct RunInfo {
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  int threads = 1;
+  std::size_t particles = 0;
+  std::vector<double> box;
+  bool complete = true;
+  std::size_t neighbor_builds = 0;
+};
+
+/// Build the summary: every averaged column plus derived ratios (stress
+/// ratio, elastic stress scaling, energy balance, contact-time ratio), the
+/// resolved config and the derived parameters.
+nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, const TimeSeries& ts,
+                            const RunInfo& info);
+
+/// Write text to dir/name atomically (temporary file, flush, rename).
+void write_file_atomic(const std::string& dir, const std::string& name, const std::string& text);
+
+/// Write summary.json, summary.csv, config.toml and timeseries.h5 into dir.
+void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohmann::json& summary,
+                       const TimeSeries& ts);
+
+/// Write the time series, and the cumulative averages of Babic eq 16, as
+/// HDF5 datasets /timeseries/<name> and /cumulative/<name>.
+void write_timeseries_h5(const std::string& path, const TimeSeries& ts);
+
+std::string version_string();
+
+}  // namespace partflow

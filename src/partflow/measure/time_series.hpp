@@ -1,0 +1,104 @@
+// The sampled time series of a run: one column per dimensionless quantity,
+// named exactly as in summary.json (docs/outputs.md), and the reduction of
+// the columns to time averages with error bars.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "partflow/contact/contact_parameters.hpp"
+#include "partflow/measure/observables.hpp"
+#include "partflow/measure/statistics.hpp"
+#include "partflow/sim/simulation.hpp"
+
+namespace partflow {
+
+struct TimeSeries {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  std::vector<std::int64_t> step;
+  std::int64_t first_averaged_sample = 0;  // samples before this are warm-up
+
+  void add(const std::string& name, double value, std::size_t& index) {
+    if (index == names.size()) {
+      names.push_back(name);
+      columns.emplace_back();
+    }
+    columns[index++].push_back(value);
+  }
+  const std::vector<double>* column(const std::string& name) const {
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (names[k] == name) return &columns[k];
+    return nullptr;
+  }
+  std::size_t samples() const { return step.size(); }
+};
+
+/// Scales that make the papers' dimensionless groups (Babic section 3.1,
+/// Campbell section 3): stress and energy by rho d^2 gammadot^2,
+/// dissipation by rho d^2 gammadot^3, frequencies by gammadot.
+struct Scales {
+  double stress;
+  double dissipation;
+  double rate;
+};
+
+inline Scales scales_of(const RunConfig& c) {
+  const double d = c.system.diameter, g = c.shear_rate, rho = c.system.density;
+  return {rho * d * d * g * g, rho * d * d * g * g * g, g};
+}
+
+/// Append one sample: instantaneous averages and the contact-end events
+/// since the previous sample (interval `interval_time`).
+template <int Dim>
+void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& s, const ContactEvents& ev,
+                   double interval_time, std::size_t particles, const Scales& sc) {
+  ts.step.push_back(step);
+  std::size_t k = 0;
+  ts.add("time", s.time, k);
+  ts.add("strain", s.strain, k);
+  for (const auto& [name, ab] : tensor_components<Dim>()) {
+    const double kin = reported_stress<Dim>(s.kinetic_flux, ab[0], ab[1]) / sc.stress;
+    const double con = reported_stress<Dim>(s.contact_flux, ab[0], ab[1]) / sc.stress;
+    ts.add("stress.inertial." + name, kin + con, k);
+    ts.add("stress_kinetic.inertial." + name, kin, k);
+    ts.add("stress_contact.inertial." + name, con, k);
+  }
+  const double n = static_cast<double>(particles);
+  ts.add("coordination_number", 2.0 * static_cast<double>(s.contacts) / n, k);
+  ts.add("energy.translational", s.translational_energy / sc.stress, k);
+  ts.add("energy.rotational", s.rotational_energy / sc.stress, k);
+  ts.add("energy.potential", (s.normal_potential_energy + s.tangential_potential_energy) / sc.stress, k);
+  ts.add("energy.potential_normal", s.normal_potential_energy / sc.stress, k);
+  ts.add("energy.potential_tangential", s.tangential_potential_energy / sc.stress, k);
+  ts.add("dissipation.normal_damping", s.normal_damping_rate / sc.dissipation, k);
+  ts.add("dissipation.tangential_damping", s.tangential_damping_rate / sc.dissipation, k);
+  ts.add("dissipation.friction", s.friction_rate / sc.dissipation, k);
+  ts.add("dissipation.total", (s.normal_damping_rate + s.tangential_damping_rate + s.friction_rate) / sc.dissipation,
+         k);
+  ts.add("mean_spin", -s.mean_spin / sc.rate, k);  // Babic tabulates Omega scaled by -gammadot
+  ts.add("slip_fraction", s.contacts ? static_cast<double>(s.sliding_contacts) / static_cast<double>(s.contacts) : 0.0,
+         k);
+  for (const auto& [name, ab] : tensor_components<Dim>())
+    ts.add("fabric." + name, s.contacts ? s.fabric_sum[ab[0]][ab[1]] / static_cast<double>(s.contacts) : 0.0, k);
+  // Both partners of an ended contact took part in a collision (docs/outputs.md).
+  ts.add("collision_frequency", 2.0 * static_cast<double>(ev.ended) / (n * interval_time) / sc.rate, k);
+  ts.add("contacts_ended", static_cast<double>(ev.ended), k);
+  ts.add("contact_duration_steps", static_cast<double>(ev.duration_steps), k);
+}
+
+/// Time average with standard error of every column over the samples after
+/// the warm-up.
+inline std::map<std::string, MeanEstimate> average(const TimeSeries& ts) {
+  std::map<std::string, MeanEstimate> out;
+  for (std::size_t c = 0; c < ts.names.size(); ++c) {
+    const auto& col = ts.columns[c];
+    std::vector<double> tail(col.begin() + std::min<std::ptrdiff_t>(ts.first_averaged_sample, col.size()), col.end());
+    out[ts.names[c]] = block_average(tail);
+  }
+  return out;
+}
+
+}  // namespace partflow

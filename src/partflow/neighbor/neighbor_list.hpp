@@ -1,0 +1,207 @@
+// neighbor/ owns the search for pairs that may touch: a cell grid that is
+// aware of the Lees-Edwards offset, a half Verlet list with a skin, the
+// per-pair contact history that lives next to each pair, and the criterion
+// that decides when the list must be rebuilt. It must not compute forces.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "partflow/box/lees_edwards_box.hpp"
+#include "partflow/core/vec.hpp"
+#include "partflow/particles/particle_data.hpp"
+
+namespace partflow {
+
+/// State a contact carries from step to step. It survives list rebuilds and
+/// boundary crossings because it is keyed by the particle pair, not by the
+/// image through which the pair touches.
+template <int Dim>
+struct ContactHistory {
+  Vec<Dim> tangential_spring{};  // accumulated tangential displacement (Babic eq 5 / K_s)
+  std::int64_t contact_start = 0;  // step at which the current contact began
+  bool in_contact = false;
+};
+
+template <int Dim>
+class NeighborList {
+ public:
+  /// Half list in compressed rows: partners of i (all > i) are
+  /// partner[row_start[i] .. row_start[i+1]), sorted ascending.
+  std::vector<std::uint32_t> row_start;
+  std::vector<std::uint32_t> first;    // i of each pair
+  std::vector<std::uint32_t> partner;  // j of each pair
+  std::vector<ContactHistory<Dim>> history;
+  /// Transposed index for the deterministic force gather: the pairs in
+  /// which particle p is the partner j are as_partner[as_partner_start[p] ..].
+  std::vector<std::uint32_t> as_partner_start;
+  std::vector<std::uint32_t> as_partner;
+
+  double skin = 0.0;
+  int builds = 0;
+
+  std::size_t pairs() const { return partner.size(); }
+
+  /// Interaction range that the cell grid must cover.
+  static double list_range(const ParticleData<Dim>& p, double skin) {
+    const double rmax = p.final_radius.empty() ? 0.0 : *std::max_element(p.final_radius.begin(), p.final_radius.end());
+    return 2.0 * rmax + skin;
+  }
+
+  /// Rebuild criterion. Relative to the imposed flow, a pair's separation
+  /// changes by at most 2 max|d'| (non-affine displacements since the build)
+  /// plus gammadot t (range + skin) (the affine shear of pairs whose y
+  /// separation is within range). Nothing that was outside range + skin at
+  /// build time can have come into contact while this stays below the skin.
+  bool needs_rebuild(const ParticleData<Dim>& p, double shear_rate, double time) const {
+    if (builds == 0) return true;
+    double max2 = 0.0;
+    for (const auto& d : p.nonaffine_displacement) max2 = std::max(max2, dot(d, d));
+    const double affine = std::abs(shear_rate) * (time - build_time_) * (range_ + skin);
+    return 2.0 * std::sqrt(max2) + affine >= skin;
+  }
+
+  /// Build the list for the current configuration, carrying each surviving
+  /// pair's history over from the previous list.
+  void build(ParticleData<Dim>& p, const LeesEdwardsBox<Dim>& box, double time) {
+    const std::size_t n = p.size();
+    range_ = list_range(p, skin);
+    build_cells(p, box);
+
+    std::vector<std::uint32_t> new_row_start(n + 1, 0);
+    std::vector<std::uint32_t> new_partner;
+    new_partner.reserve(partner.size() + n);
+    std::uint32_t cells_seen[27];
+    for (std::size_t i = 0; i < n; ++i) {
+      new_row_start[i] = static_cast<std::uint32_t>(new_partner.size());
+      const int ncells = neighbor_cells(p.position[i], box, cells_seen);
+      const std::size_t row_begin = new_partner.size();
+      for (int c = 0; c < ncells; ++c) {
+        const std::uint32_t cell = cells_seen[c];
+        for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+          const std::uint32_t j = cell_particles_[s];
+          if (j <= i) continue;
+          Vec<Dim> r = p.position[j] - p.position[i];
+          double image_vx;
+          box.minimum_image(r, image_vx);
+          const double reach = p.final_radius[i] + p.final_radius[j] + skin;
+          if (dot(r, r) < reach * reach) new_partner.push_back(j);
+        }
+      }
+      std::sort(new_partner.begin() + static_cast<std::ptrdiff_t>(row_begin), new_partner.end());
+    }
+    new_row_start[n] = static_cast<std::uint32_t>(new_partner.size());
+
+    // Carry history over: both rows are sorted, so a merge finds survivors.
+    std::vector<ContactHistory<Dim>> new_history(new_partner.size());
+    if (!row_start.empty()) {
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t a = row_start[i];
+        const std::uint32_t a_end = row_start[i + 1];
+        for (std::uint32_t b = new_row_start[i]; b < new_row_start[i + 1]; ++b) {
+          while (a < a_end && partner[a] < new_partner[b]) ++a;
+          if (a < a_end && partner[a] == new_partner[b]) new_history[b] = history[a];
+        }
+      }
+    }
+    row_start = std::move(new_row_start);
+    partner = std::move(new_partner);
+    history = std::move(new_history);
+    first.resize(partner.size());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) first[k] = static_cast<std::uint32_t>(i);
+    build_transpose(n);
+
+    for (auto& d : p.nonaffine_displacement) d = Vec<Dim>{};
+    build_time_ = time;
+    ++builds;
+  }
+
+  /// Time of the last build and the range it covered (reported in diagnostics).
+  double build_time() const { return build_time_; }
+  double range() const { return range_; }
+
+ private:
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> cell_particles_;
+  std::vector<std::uint32_t> cell_of_;
+  std::array<int, Dim> ncell_{};
+  Vec<Dim> cell_size_{};
+  double range_ = 0.0;
+  double build_time_ = 0.0;
+
+  int cell_coord(double x, int axis) const {
+    int c = static_cast<int>(x / cell_size_[axis]);
+    return std::clamp(c, 0, ncell_[axis] - 1);
+  }
+  static int wrap_index(int c, int n) { return ((c % n) + n) % n; }
+
+  std::uint32_t cell_index(const std::array<int, Dim>& c) const {
+    std::uint32_t idx = 0;
+    for (int a = Dim - 1; a >= 0; --a) idx = idx * static_cast<std::uint32_t>(ncell_[a]) + static_cast<std::uint32_t>(c[a]);
+    return idx;
+  }
+
+  void build_cells(const ParticleData<Dim>& p, const LeesEdwardsBox<Dim>& box) {
+    std::size_t total = 1;
+    for (int a = 0; a < Dim; ++a) {
+      ncell_[a] = std::max(1, static_cast<int>(std::floor(box.length(a) / range_)));
+      cell_size_[a] = box.length(a) / ncell_[a];
+      total *= static_cast<std::size_t>(ncell_[a]);
+    }
+    const std::size_t n = p.size();
+    cell_start_.assign(total + 1, 0);
+    cell_of_.resize(n);
+    cell_particles_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::array<int, Dim> c;
+      for (int a = 0; a < Dim; ++a) c[a] = cell_coord(p.position[i][a], a);
+      cell_of_[i] = cell_index(c);
+      ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  /// The cells that can hold a partner of a particle at x. Rows beyond the y
+  /// boundary are seen through the moving image layer, so their columns are
+  /// centred on x shifted by the Lees-Edwards offset. Duplicates (grids with
+  /// fewer than three cells along an axis) are removed.
+  int neighbor_cells(const Vec<Dim>& x, const LeesEdwardsBox<Dim>& box, std::uint32_t* out) const {
+    int count = 0;
+    const int cy = cell_coord(x[1], 1);
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int row = cy + dy;
+      double xs = x[0];
+      if (row < 0) xs += box.lees_edwards_offset();        // partners' lower images sit at x - offset
+      if (row >= ncell_[1]) xs -= box.lees_edwards_offset();  // partners' upper images sit at x + offset
+      const int cx = cell_coord(LeesEdwardsBox<Dim>::wrap_periodic(xs, box.length(0)), 0);
+      for (int dx = -1; dx <= 1; ++dx) {
+        std::array<int, Dim> c;
+        c[0] = wrap_index(cx + dx, ncell_[0]);
+        c[1] = wrap_index(row, ncell_[1]);
+        const int zspan = (Dim == 3) ? 1 : 0;
+        for (int dz = -zspan; dz <= zspan; ++dz) {
+          if constexpr (Dim == 3) c[2] = wrap_index(cell_coord(x[2], 2) + dz, ncell_[2]);
+          const std::uint32_t idx = cell_index(c);
+          if (std::find(out, out + count, idx) == out + count) out[count++] = idx;
+        }
+      }
+    }
+    return count;
+  }
+
+  void build_transpose(std::size_t n) {
+    as_partner_start.assign(n + 1, 0);
+    for (auto j : partner) ++as_partner_start[j + 1];
+    for (std::size_t i = 0; i < n; ++i) as_partner_start[i + 1] += as_partner_start[i];
+    as_partner.resize(partner.size());
+    std::vector<std::uint32_t> fill(as_partner_start.begin(), as_partner_start.end() - 1);
+    for (std::uint32_t k = 0; k < partner.size(); ++k) as_partner[fill[partner[k]]++] = k;
+  }
+};
+
+}  // namespace partflow

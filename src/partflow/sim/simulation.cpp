@@ -1,0 +1,233 @@
+#include "partflow/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace partflow {
+
+template <int Dim>
+Simulation<Dim>::Simulation(const RunConfig& config) : config_(config) {
+  make_initial_state<Dim>(config_, particles_, box_);
+  finish_setup();
+}
+
+template <int Dim>
+Simulation<Dim>::Simulation(const RunConfig& config, ParticleData<Dim> particles, LeesEdwardsBox<Dim> box)
+    : config_(config), box_(box), particles_(std::move(particles)) {
+  finish_setup();
+}
+
+template <int Dim>
+void Simulation<Dim>::finish_setup() {
+  const double lightest = *std::min_element(particles_.mass.begin(), particles_.mass.end());
+  derived_ = derive_parameters(config_, lightest);
+  law_ = make_contact_law(config_, derived_);
+  neighbors_.skin = config_.neighbor.skin * config_.system.diameter;
+  const double range = NeighborList<Dim>::list_range(particles_, neighbors_.skin);
+  for (int a = 0; a < Dim; ++a)
+    if (box_.length(a) < 2.0 * range)
+      throw ConfigError(config_.source + ": system: the cell side L_" + std::string(1, "xyz"[a]) + " = " +
+                        std::to_string(box_.length(a)) + " is shorter than twice the interaction range " +
+                        std::to_string(range) + " (largest diameter + neighbor.skin); use more particles or a "
+                        "smaller skin");
+  update_radii();
+  neighbors_.build(particles_, box_, time_);
+  for (auto& f : particles_.force) f = Vec<Dim>{};
+  for (auto& t : particles_.torque) t = Spin<Dim>{};
+  // Initial forces, so that the first half kick uses F(t = 0).
+  std::visit([&](const auto& law) { compute_forces(law, false); }, law_);
+  gather_forces();
+}
+
+template <int Dim>
+void Simulation<Dim>::update_radii() {
+  if (derived_.grow_steps <= 0) return;
+  // Campbell (2002) section 2: inserted at half size, grown while shearing.
+  const double s = std::min(1.0, static_cast<double>(step_) / static_cast<double>(derived_.grow_steps));
+  const double factor = 0.5 + 0.5 * s;
+  for (std::size_t i = 0; i < particles_.size(); ++i) particles_.radius[i] = factor * particles_.final_radius[i];
+}
+
+template <int Dim>
+void Simulation<Dim>::step() {
+  step(nullptr);
+}
+
+template <int Dim>
+void Simulation<Dim>::step(InstantSample<Dim>* sample) {
+  const double dt = derived_.dt;
+  auto& p = particles_;
+  const std::size_t n = p.size();
+  const double g = box_.shear_rate();
+  const double half_ly = 0.5 * box_.length(1);
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double inv_m = 1.0 / p.mass[i];
+    p.velocity[i] += (0.5 * dt * inv_m) * p.force[i];
+    p.angular_velocity[i] += (0.5 * dt / p.inertia[i]) * p.torque[i];
+    Vec<Dim> drift = dt * p.velocity[i];
+    p.position[i] += drift;
+    drift[0] -= dt * g * (p.position[i][1] - 0.5 * drift[1] - half_ly);
+    p.nonaffine_displacement[i] += drift;
+  }
+  box_.advance(dt);
+  time_ += dt;
+  ++step_;
+  for (std::size_t i = 0; i < n; ++i) box_.wrap(p.position[i], p.velocity[i]);
+  update_radii();
+  rebuild_if_needed();
+  std::visit([&](const auto& law) { compute_forces(law, sample != nullptr); }, law_);
+  gather_forces();
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (0.5 * dt / p.mass[i]) * p.force[i];
+    p.angular_velocity[i] += (0.5 * dt / p.inertia[i]) * p.torque[i];
+  }
+  if (sample) {
+    *sample = InstantSample<Dim>{};
+    sample->time = time_;
+    sample->strain = g * time_;
+    accumulate_particles(p, box_, *sample);
+    accumulate_contacts(pair_samples_, neighbors_.pairs(), *sample);
+    normalise(*sample, box_.volume());
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::rebuild_if_needed() {
+  if (neighbors_.needs_rebuild(particles_, box_.shear_rate(), time_)) neighbors_.build(particles_, box_, time_);
+}
+
+template <int Dim>
+template <class Law>
+void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
+  const std::size_t npairs = neighbors_.pairs();
+  if (pair_forces_.size() < npairs) pair_forces_.resize(npairs + npairs / 4 + 16);
+  if (sample && pair_samples_.size() < npairs) pair_samples_.resize(npairs + npairs / 4 + 16);
+  const auto& p = particles_;
+  auto& nl = neighbors_;
+  const double dt = derived_.dt;
+  const std::int64_t now = step_;
+  std::int64_t ended = 0, duration = 0;
+  double max_overlap = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : ended, duration) reduction(max : max_overlap) if (npairs > 8192)
+  for (std::size_t k = 0; k < npairs; ++k) {
+    const std::uint32_t i = nl.first[k], j = nl.partner[k];
+    auto& h = nl.history[k];
+    auto& out = pair_forces_[k];
+    Vec<Dim> r = p.position[j] - p.position[i];
+    double image_vx;
+    box_.minimum_image(r, image_vx);
+    const double dist2 = dot(r, r);
+    const double rsum = p.radius[i] + p.radius[j];
+    if (dist2 >= rsum * rsum) {
+      if (h.in_contact) {
+        ++ended;
+        duration += now - h.contact_start;
+        h = ContactHistory<Dim>{};
+      }
+      out = PairForce<Dim>{};
+      if (sample) pair_samples_[k].touching = false;
+      continue;
+    }
+    if (!h.in_contact) {
+      h.in_contact = true;
+      h.contact_start = now;
+    }
+    const double dist = std::sqrt(dist2);
+    ContactGeometry<Dim> g;
+    g.normal = (1.0 / dist) * r;
+    g.overlap = rsum - dist;
+    g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
+    // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
+    Vec<Dim> vj = p.velocity[j];
+    vj[0] += image_vx;
+    g.relative_velocity = (vj + cross(p.angular_velocity[j], -p.radius[j] * g.normal)) -
+                          (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
+    g.normal_velocity = dot(g.relative_velocity, g.normal);
+    g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
+    const ContactForce<Dim> cf = law.evaluate(g, dt, h.tangential_spring);
+    out.on_partner = cf.force;
+    out.torque_first = torque_of(p.radius[i] * g.normal, -cf.force);
+    out.torque_partner = torque_of(-p.radius[j] * g.normal, cf.force);
+    max_overlap = std::max(max_overlap, g.overlap / g.contact_diameter);
+    if (sample) pair_samples_[k] = PairSample<Dim>{r, cf, true};
+  }
+  events_.ended += ended;
+  events_.duration_steps += duration;
+  max_relative_overlap_ = max_overlap;
+}
+
+template <int Dim>
+void Simulation<Dim>::gather_forces() {
+  auto& p = particles_;
+  const auto& nl = neighbors_;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) if (n > 2048)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<Dim> f{};
+    Spin<Dim> t{};
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      f -= pair_forces_[k].on_partner;
+      t += pair_forces_[k].torque_first;
+    }
+    for (std::uint32_t s = nl.as_partner_start[i]; s < nl.as_partner_start[i + 1]; ++s) {
+      const std::uint32_t k = nl.as_partner[s];
+      f += pair_forces_[k].on_partner;
+      t += pair_forces_[k].torque_partner;
+    }
+    p.force[i] = f;
+    p.torque[i] = t;
+  }
+}
+
+template <int Dim>
+ContactEvents Simulation<Dim>::take_events() {
+  const ContactEvents e = events_;
+  events_ = ContactEvents{};
+  return e;
+}
+
+template <int Dim>
+Vec<Dim> Simulation<Dim>::peculiar_momentum() const {
+  Vec<Dim> m{};
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    Vec<Dim> u = particles_.velocity[i];
+    u[0] -= box_.imposed_velocity(particles_.position[i][1]);
+    m += particles_.mass[i] * u;
+  }
+  return m;
+}
+
+template <int Dim>
+double Simulation<Dim>::mechanical_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    e += 0.5 * particles_.mass[i] * dot(particles_.velocity[i], particles_.velocity[i]) +
+         0.5 * particles_.inertia[i] * dot(particles_.angular_velocity[i], particles_.angular_velocity[i]);
+  const auto& p = particles_;
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t k = 0; k < neighbors_.pairs(); ++k) {
+          const std::uint32_t i = neighbors_.first[k], j = neighbors_.partner[k];
+          Vec<Dim> r = p.position[j] - p.position[i];
+          double vx;
+          box_.minimum_image(r, vx);
+          const double overlap = p.radius[i] + p.radius[j] - norm(r);
+          if (overlap > 0.0) {
+            const double d = 4.0 * p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+            e += law.normal.elastic_energy(overlap, d);
+            const auto& s = neighbors_.history[k].tangential_spring;
+            e += 0.5 * law.normal.factor(overlap, d) * law.tangential.stiffness * dot(s, s);
+          }
+        }
+      },
+      law_);
+  return e;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace partflow

@@ -1,0 +1,101 @@
+// sim/ owns one simple-shear run: it assembles box, particles, neighbor list
+// and contact law from a validated configuration, advances them step by
+// step (velocity Verlet), and hands samples to measure/. It must not parse
+// input or write files; io/ and cli/ do that.
+//
+// Data flow of one step (ARCHITECTURE.md): half kick -> drift (+ non-affine
+// displacement) -> Lees-Edwards advance and wrap -> growth -> neighbor
+// rebuild if the skin is used up -> pair forces (parallel over pairs, into a
+// pair buffer) -> gather per particle (parallel, fixed order) -> half kick.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "partflow/box/lees_edwards_box.hpp"
+#include "partflow/contact/contact_law.hpp"
+#include "partflow/contact/contact_parameters.hpp"
+#include "partflow/io/config.hpp"
+#include "partflow/measure/observables.hpp"
+#include "partflow/neighbor/neighbor_list.hpp"
+#include "partflow/particles/particle_data.hpp"
+
+namespace partflow {
+
+/// Per-pair force output of the force pass, consumed by the gather.
+template <int Dim>
+struct PairForce {
+  Vec<Dim> on_partner;  // force on j; -on_partner acts on i
+  Spin<Dim> torque_first;
+  Spin<Dim> torque_partner;
+};
+
+/// Contact-end events since the last sample. Counted in integers so that
+/// the parallel reduction is exact and thread-count independent.
+struct ContactEvents {
+  std::int64_t ended = 0;           // contacts that ended
+  std::int64_t duration_steps = 0;  // summed durations of those contacts, in steps
+};
+
+template <int Dim>
+class Simulation {
+ public:
+  /// Set up from a validated configuration: initial state, box, contact law.
+  explicit Simulation(const RunConfig& config);
+
+  /// Set up from explicit particles and box (tests, file starts).
+  Simulation(const RunConfig& config, ParticleData<Dim> particles, LeesEdwardsBox<Dim> box);
+
+  void step();
+  /// Advance one step and, if `sample`, fill the instantaneous averages.
+  void step(InstantSample<Dim>* sample);
+
+  const ParticleData<Dim>& particles() const { return particles_; }
+  ParticleData<Dim>& particles() { return particles_; }
+  const LeesEdwardsBox<Dim>& box() const { return box_; }
+  const NeighborList<Dim>& neighbors() const { return neighbors_; }
+  const DerivedParameters& derived() const { return derived_; }
+  const RunConfig& config() const { return config_; }
+  double time() const { return time_; }
+  std::int64_t steps_done() const { return step_; }
+  /// Events since the last call; resets the counters.
+  ContactEvents take_events();
+  /// Largest overlap relative to the pair diameter at the last force pass.
+  double max_relative_overlap() const { return max_relative_overlap_; }
+
+  /// Total momentum relative to the imposed profile (exactly conserved).
+  Vec<Dim> peculiar_momentum() const;
+  /// Kinetic (translational + rotational, lab frame) plus elastic energy.
+  double mechanical_energy() const;
+
+ private:
+  RunConfig config_;
+  DerivedParameters derived_;
+  LeesEdwardsBox<Dim> box_;
+  ParticleData<Dim> particles_;
+  NeighborList<Dim> neighbors_;
+  AnyContactLaw law_;
+  std::vector<PairForce<Dim>> pair_forces_;
+  std::vector<PairSample<Dim>> pair_samples_;
+  ContactEvents events_;
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  double max_relative_overlap_ = 0.0;
+
+  void finish_setup();
+  void update_radii();
+  void rebuild_if_needed();
+  template <class Law>
+  void compute_forces(const Law& law, bool sample);
+  void gather_forces();
+};
+
+/// Place particles and set velocities as the configuration asks
+/// (hexagonal / random-grow / file). Throws ConfigError on impossible set-ups.
+template <int Dim>
+void make_initial_state(const RunConfig& c, ParticleData<Dim>& p, LeesEdwardsBox<Dim>& box);
+
+}  // namespace partflow

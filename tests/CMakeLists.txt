@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests mirror the source tree; validation tests (against the papers)
+# live in tests/validation and are named after the paper.
+file(GLOB_RECURSE PARTFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+add_executable(partflow_unit_tests ${PARTFLOW_UNIT_TESTS})
+target_link_libraries(partflow_unit_tests PRIVATE partflow_core GTest::gtest_main)
+target_compile_definitions(partflow_unit_tests PRIVATE PARTFLOW_BINARY="$<TARGET_FILE:partflow>"
+                           PARTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(partflow_unit_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB PARTFLOW_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*_test.cpp)
+if(PARTFLOW_VALIDATION_TESTS)
+  add_executable(partflow_validation_tests ${PARTFLOW_VALIDATION_TESTS})
+  target_link_libraries(partflow_validation_tests PRIVATE partflow_core GTest::gtest_main)
+  target_compile_definitions(partflow_validation_tests PRIVATE PARTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(partflow_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
+endif()
