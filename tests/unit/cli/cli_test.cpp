@@ -1,0 +1,94 @@
+// The command line as a user meets it: --help and --version, a run writing
+// its outputs, and bad input refused with exit code 2 before anything runs.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(PARTFLOW_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / ("partflow_cli_test_" + name);
+  std::filesystem::remove_all(p);
+  return p;
+}
+
+TEST(Cli, HelpTeaches) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("partflow run"), std::string::npos);
+  const Result rr = run("run --help");
+  EXPECT_EQ(rr.exit_code, 0);
+  EXPECT_NE(rr.output.find("docs/config.md"), std::string::npos);
+  EXPECT_NE(rr.output.find("--set"), std::string::npos);
+}
+
+TEST(Cli, Version) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("partflow 0."), std::string::npos);
+}
+
+TEST(Cli, RunWritesOutputsAndRefusesToOverwrite) {
+  const auto dir = scratch("run");
+  const Result r = run("run -q --set run.strain=3 --set run.warmup_strain=1 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"summary.json", "summary.csv", "timeseries.h5", "config.toml"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream in(dir / "summary.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_TRUE(s["complete"].get<bool>());
+  EXPECT_TRUE(s["stress"]["inertial"]["xy"]["mean"].is_number());
+  EXPECT_TRUE(s["stress"]["elastic"]["yy"]["mean"].is_number());
+  EXPECT_TRUE(s["stress_ratio"]["mean"].is_number());
+  EXPECT_TRUE(s["coordination_number"]["stderr"].is_number());
+  const Result again = run("run -q --set run.strain=3 --set run.warmup_strain=1 --out " + dir.string());
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.output.find("--force"), std::string::npos);
+  EXPECT_EQ(run("run -q --force --set run.strain=2 --set run.warmup_strain=1 --out " + dir.string()).exit_code, 0);
+}
+
+TEST(Cli, BadInputExitsTwoWithOneMessageAndWritesNothing) {
+  const auto dir = scratch("bad");
+  const auto cfg = scratch("bad.toml");
+  {
+    std::ofstream f(cfg);
+    f << "[system]\nparticles = 30\nsolid_fraction = 0.8\n[contact]\nB = 0.01\nrestitution = 1.5\n";
+  }
+  const Result r = run("run " + cfg.string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("contact.restitution"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1.5"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  const Result missing = run("run /nonexistent/case.toml --out " + dir.string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/nonexistent/case.toml"), std::string::npos);
+  const Result unknown = run("run --set contact.restitutoin=0.5 --out " + dir.string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("did you mean contact.restitution"), std::string::npos) << unknown.output;
+  EXPECT_EQ(run("run --no-such-flag").exit_code, 2);
+}
+
+}  // namespace
