@@ -190,6 +190,20 @@ ContactEvents Simulation<Dim>::take_events() {
 }
 
 template <int Dim>
+std::vector<ContactRecord<Dim>> Simulation<Dim>::contacts() const {
+  std::vector<ContactRecord<Dim>> out;
+  for (std::size_t k = 0; k < neighbors_.pairs(); ++k) {
+    if (!neighbors_.history[k].in_contact) continue;
+    const std::uint32_t i = neighbors_.first[k], j = neighbors_.partner[k];
+    Vec<Dim> r = particles_.position[j] - particles_.position[i];
+    double vx;
+    box_.minimum_image(r, vx);
+    out.push_back({i, j, r, pair_forces_[k].on_partner});
+  }
+  return out;
+}
+
+template <int Dim>
 Vec<Dim> Simulation<Dim>::peculiar_momentum() const {
   Vec<Dim> m{};
   for (std::size_t i = 0; i < particles_.size(); ++i) {

@@ -40,6 +40,14 @@ struct ContactEvents {
   std::int64_t duration_steps = 0;  // summed durations of those contacts, in steps
 };
 
+/// One touching pair as of the last force pass (snapshots, pictures).
+template <int Dim>
+struct ContactRecord {
+  std::uint32_t first, partner;
+  Vec<Dim> branch;  // x_partner - x_first, minimum image
+  Vec<Dim> force;   // on partner; -force on first
+};
+
 template <int Dim>
 class Simulation {
  public:
@@ -65,6 +73,9 @@ class Simulation {
   ContactEvents take_events();
   /// Largest overlap relative to the pair diameter at the last force pass.
   double max_relative_overlap() const { return max_relative_overlap_; }
+
+  /// The touching pairs and their forces as of the last step.
+  std::vector<ContactRecord<Dim>> contacts() const;
 
   /// Total momentum relative to the imposed profile (exactly conserved).
   Vec<Dim> peculiar_momentum() const;
