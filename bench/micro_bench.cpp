@@ -1,0 +1,178 @@
+// Micro-benchmarks of partflow's hot paths on realistic, dense, sheared
+// states (docs/performance.md):
+//   BM_Contact<Dim, Law>   ContactLaw<...>::evaluate on the ContactGeometry of
+//                          every touching pair of a steady sheared state
+//                          (items = contacts)
+//   BM_NeighborBuild<Dim>  NeighborList::build on that state (items = particles)
+//   BM_Step<Dim, Law>      one full Simulation::step (items = particle-steps)
+// States: 3D nu = 0.6, k* = 1e4 (Campbell 2002, examples/campbell2002_nu060.toml)
+// and 2D C = 0.8, B = 0.01 (Babic 1990 defaults), mu = 0.5, K_s = K_n, grown
+// (3D: random-grow) and then sheared for a few strain units before any timing.
+// Each state is built once per process and cached; the benchmark copies it.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "partflow/contact/contact_law.hpp"
+#include "partflow/io/config.hpp"
+#include "partflow/sim/simulation.hpp"
+
+namespace {
+
+using namespace partflow;
+
+enum class Model { linear, hertz };
+const char* model_name(Model m) { return m == Model::linear ? "linear" : "hertz"; }
+
+/// Configuration text of a benchmark state.
+std::string config_text(int dim, Model model, int n) {
+  std::string t;
+  if (dim == 3) {
+    t = "[system]\ndimension = 3\nparticles = " + std::to_string(n) +
+        "\nsolid_fraction = 0.6\n"
+        "[contact]\nmodel = \"" + model_name(model) + "\"\nk_star = 1e4\nrestitution = 0.7\nfriction = 0.5\n"
+        "tangential_stiffness_ratio = 1.0\n"
+        "[run]\ninitial = \"random-grow\"\ngrow_strain = 1.0\nstrain = 100.0\nwarmup_strain = 1.0\n";
+  } else {
+    t = "[system]\ndimension = 2\nparticles = " + std::to_string(n) +
+        "\nsolid_fraction = 0.8\n"
+        "[contact]\nmodel = \"" + model_name(model) + "\"\nB = 0.01\nrestitution = 0.8\nfriction = 0.5\n"
+        "tangential_stiffness_ratio = 1.0\n"
+        "[run]\ninitial = \"random-grow\"\ngrow_strain = 1.0\nstrain = 100.0\nwarmup_strain = 1.0\n";
+  }
+  return t;
+}
+
+/// Strain sheared after the growth before a state counts as steady. Kept
+/// small so that the whole suite finishes in about a minute; the throughput
+/// script uses longer warm-ups.
+constexpr double kSteadyStrain = 1.0;
+
+template <int Dim>
+const Simulation<Dim>& steady_state(Model model, int n) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Simulation<Dim>>> cache;
+  auto key = std::make_pair(static_cast<int>(model), n);
+  auto it = cache.find(key);
+  if (it != cache.end()) return *it->second;
+  const RunConfig cfg = load_config(config_text(Dim, model, n), "bench", {});
+  auto sim = std::make_unique<Simulation<Dim>>(cfg);
+  const auto& d = sim->derived();
+  const std::int64_t steps = d.grow_steps + static_cast<std::int64_t>(kSteadyStrain / (cfg.shear_rate * d.dt));
+  for (std::int64_t s = 0; s < steps; ++s) sim->step();
+  return *cache.emplace(key, std::move(sim)).first->second;
+}
+
+template <int Dim>
+std::size_t touching(const Simulation<Dim>& sim) {
+  std::size_t c = 0;
+  for (const auto& h : sim.neighbors().history) c += h.in_contact;
+  return c;
+}
+
+/// Geometry of every touching pair, computed as Simulation::compute_forces does.
+template <int Dim>
+void contact_geometries(const Simulation<Dim>& sim, std::vector<ContactGeometry<Dim>>& geo,
+                        std::vector<Vec<Dim>>& springs) {
+  const auto& p = sim.particles();
+  const auto& nl = sim.neighbors();
+  for (std::size_t k = 0; k < nl.pairs(); ++k) {
+    const std::uint32_t i = nl.first[k], j = nl.partner[k];
+    Vec<Dim> r = p.position[j] - p.position[i];
+    double image_vx;
+    sim.box().minimum_image(r, image_vx);
+    const double dist2 = dot(r, r);
+    const double rsum = p.radius[i] + p.radius[j];
+    if (dist2 >= rsum * rsum) continue;
+    const double dist = std::sqrt(dist2);
+    ContactGeometry<Dim> g;
+    g.normal = (1.0 / dist) * r;
+    g.overlap = rsum - dist;
+    g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
+    Vec<Dim> vj = p.velocity[j];
+    vj[0] += image_vx;
+    g.relative_velocity = (vj + cross(p.angular_velocity[j], -p.radius[j] * g.normal)) -
+                          (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
+    g.normal_velocity = dot(g.relative_velocity, g.normal);
+    g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
+    geo.push_back(g);
+    springs.push_back(nl.history[k].tangential_spring);
+  }
+}
+
+template <int Dim, class Law>
+void BM_Contact(benchmark::State& state) {
+  const Model model = std::is_same_v<Law, ContactLaw<LinearSpring>> ? Model::linear : Model::hertz;
+  const auto& sim = steady_state<Dim>(model, static_cast<int>(state.range(0)));
+  std::vector<ContactGeometry<Dim>> geo;
+  std::vector<Vec<Dim>> springs;
+  contact_geometries(sim, geo, springs);
+  const Law law = std::get<Law>(make_contact_law(sim.config(), sim.derived()));
+  const double dt = sim.derived().dt;
+  const std::vector<Vec<Dim>> springs0 = springs;
+  std::size_t sliding = 0;
+  for (auto _ : state) {
+    for (std::size_t c = 0; c < geo.size(); ++c) {
+      const ContactForce<Dim> f = law.evaluate(geo[c], dt, springs[c]);
+      benchmark::DoNotOptimize(f.force);
+      sliding += f.sliding;
+    }
+    state.PauseTiming();
+    springs = springs0;  // every iteration sees the same spring histories
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * geo.size()));
+  state.counters["contacts"] = static_cast<double>(geo.size());
+  state.counters["sliding_frac"] =
+      static_cast<double>(sliding) / static_cast<double>(state.iterations() * std::max<std::size_t>(1, geo.size()));
+}
+
+template <int Dim>
+void BM_NeighborBuild(benchmark::State& state) {
+  const auto& sim = steady_state<Dim>(Model::linear, static_cast<int>(state.range(0)));
+  ParticleData<Dim> p = sim.particles();
+  NeighborList<Dim> nl = sim.neighbors();
+  for (auto _ : state) {
+    nl.build(p, sim.box(), sim.time());
+    benchmark::DoNotOptimize(nl.partner.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * p.size()));
+  state.counters["pairs"] = static_cast<double>(nl.pairs());
+}
+
+template <int Dim, Model M>
+void BM_Step(benchmark::State& state) {
+  const auto& base = steady_state<Dim>(M, static_cast<int>(state.range(0)));
+  Simulation<Dim> sim = base;  // copy: every benchmark starts from the same steady state
+  const int builds0 = sim.neighbors().builds;
+  for (auto _ : state) sim.step();
+  const auto n = static_cast<std::int64_t>(sim.particles().size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * n);
+  state.counters["contacts"] = static_cast<double>(touching(sim));
+  state.counters["pairs"] = static_cast<double>(sim.neighbors().pairs());
+  state.counters["steps_per_build"] =
+      static_cast<double>(state.iterations()) / std::max(1, sim.neighbors().builds - builds0);
+  state.counters["contact_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * static_cast<double>(touching(sim)), benchmark::Counter::kIsRate);
+}
+
+// Sizes: 3D 1000 and 8000 spheres, 2D 1000 and 8000 disks.
+BENCHMARK(BM_Contact<3, ContactLaw<LinearSpring>>)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Contact<3, ContactLaw<HertzSpring>>)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Contact<2, ContactLaw<LinearSpring>>)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Contact<2, ContactLaw<HertzSpring>>)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeighborBuild<3>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeighborBuild<2>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step<3, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step<3, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step<2, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step<2, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
