@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "partflow/io/snapshot.hpp"
 #include "partflow/sim/simulation.hpp"
 
 namespace partflow {
@@ -273,6 +274,29 @@ void from_csv(const RunConfig& c, ParticleData<Dim>& p, LeesEdwardsBox<Dim>& box
   }
 }
 
+/// partflow's own HDF5 snapshot (DIR/snapshots.h5: the last snapshot, or
+/// one DIR/snapshots/NNNNNN.h5): particles, the box and the Lees-Edwards
+/// offset all come from the file.
+template <int Dim>
+void from_snapshot(const RunConfig& c, ParticleData<Dim>& p, LeesEdwardsBox<Dim>& box) {
+  SnapshotState<Dim> s = read_snapshot<Dim>(c.run.initial_file, c.system.density, c.shear_rate);
+  if (c.system.box) {
+    for (int a = 0; a < Dim; ++a) {
+      const double want = (*c.system.box)[static_cast<std::size_t>(a)], got = s.box.length(a);
+      if (std::abs(want - got) > 1e-12 * std::abs(got))
+        throw ConfigError(c.source + ": system.box: L_" + std::string(1, "xyz"[a]) + " = " + std::to_string(want) +
+                          " differs from the cell of the snapshot " + c.run.initial_file + " (" +
+                          std::to_string(got) + "); leave system.box out, the snapshot sets the cell");
+    }
+  }
+  p = std::move(s.particles);
+  box = s.box;
+}
+
+bool is_hdf5_name(const std::string& path) {
+  return path.size() >= 3 && path.compare(path.size() - 3, 3, ".h5") == 0;
+}
+
 }  // namespace
 
 template <int Dim>
@@ -283,7 +307,10 @@ void make_initial_state(const RunConfig& c, ParticleData<Dim>& p, LeesEdwardsBox
       if constexpr (Dim == 2) hexagonal(c, p, box, rng);
       break;
     case InitialState::random_grow: random_grow<Dim>(c, p, box, rng); break;
-    case InitialState::file: from_csv<Dim>(c, p, box); break;
+    case InitialState::file:
+      if (is_hdf5_name(c.run.initial_file)) from_snapshot<Dim>(c, p, box);
+      else from_csv<Dim>(c, p, box);
+      break;
   }
 }
 

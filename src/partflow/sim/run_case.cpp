@@ -8,6 +8,7 @@
 #endif
 
 #include "partflow/io/output.hpp"
+#include "partflow/io/snapshot.hpp"
 #include "partflow/sim/simulation.hpp"
 
 namespace partflow {
@@ -30,6 +31,12 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
   CaseResult r;
   InstantSample<Dim> sample;
   std::int64_t last_sample_step = 0;
+  // Snapshots (docs/outputs.md): the initial state, every snapshot_every steps and the end.
+  std::optional<SnapshotWriter> snapshots;
+  if (dir && d.snapshot_every > 0) {
+    snapshots.emplace(*dir);
+    snapshots->write(sim);
+  }
   for (std::int64_t s = 1; s <= d.total_steps; ++s) {
     const bool take = (s % d.sample_every == 0) || s == d.total_steps;
     sim.step(take ? &sample : nullptr);
@@ -40,6 +47,7 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
       if (s <= d.warmup_steps) r.series.first_averaged_sample = static_cast<std::int64_t>(r.series.samples());
       last_sample_step = s;
     }
+    if (snapshots && (s % d.snapshot_every == 0 || s == d.total_steps)) snapshots->write(sim);
     if (progress && (s & 1023) == 0) progress(s, d.total_steps);
   }
   if (progress) progress(d.total_steps, d.total_steps);
