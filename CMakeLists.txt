@@ -28,7 +28,9 @@ add_library(partflow_core
   src/partflow/contact/contact_parameters.cpp
   src/partflow/sim/simulation.cpp
   src/partflow/sim/initial_state.cpp
-  src/partflow/sim/run_case.cpp)
+  src/partflow/sim/run_case.cpp
+  src/partflow/studies/reference_table.cpp
+  src/partflow/studies/babic1990.cpp)
 target_include_directories(partflow_core PUBLIC src ${CMAKE_BINARY_DIR}/generated ${TOMLPP_INCLUDE} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(partflow_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
 target_compile_options(partflow_core PUBLIC -Wall -Wextra)

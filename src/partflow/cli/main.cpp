@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,7 @@
 #include "partflow/io/config.hpp"
 #include "partflow/io/output.hpp"
 #include "partflow/sim/run_case.hpp"
+#include "partflow/studies/babic1990.hpp"
 
 namespace {
 
@@ -133,12 +135,60 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", quiet, "no start-up report or progress on stderr");
   run->add_option("--threads,-t", threads, "OpenMP threads (default: run.threads, else all cores)");
 
+  auto* validate = app.add_subcommand("validate", "Reproduce a paper's tables and compare (docs/validation/)");
+  validate->require_subcommand(1);
+  auto* babic = validate->add_subcommand(
+      "babic1990", "Babic, Shen & Shen (1990) Tables 1-4: 30 cases of 2D shear, N = 30, compared with the paper");
+  babic->description(
+      "Run the 30 cases of Babic et al. (1990) Tables 1-3 (B = 0.001, 0.01, 0.0707 x C = 0.5 ... 0.9) with the\n"
+      "paper's set-up, each as a child `partflow run`, in parallel over the cores, and compare every tabulated\n"
+      "quantity with the paper (ratio and standard error), the Table 4 power-law fits and the phase change.\n"
+      "Finished cases are kept: rerunning resumes. Writes DIR/results.json, the report (markdown) and figures.\n"
+      "  partflow validate babic1990 --report docs/validation/babic1990.md\n"
+      "  partflow validate babic1990 --points 0.0707:0.5,0.01:0.8 --length 1 --limit total");
+  partflow::Babic1990Options bopt;
+  std::string points_text, limit_text = "both";
+  babic->add_option("--out,-o", bopt.output_dir, "directory for the cases and results.json")->capture_default_str();
+  babic->add_option("--report", bopt.report_path, "where to write the markdown report (default DIR/babic1990.md)");
+  babic->add_option("--points", points_text, "subset of cases as B:C pairs, e.g. 0.0707:0.5,0.01:0.8 (default: all 30)");
+  babic->add_option("--limit", limit_text, "friction limit(s) to run: elastic (the paper's eq A22), total, or both")
+      ->check(CLI::IsMember({"elastic", "total", "both"}))
+      ->capture_default_str();
+  babic->add_option("--length", bopt.length, "run length as a multiple of the paper's")->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  babic->add_option("--jobs,-j", bopt.jobs, "concurrent runs (default: number of cores)");
+  babic->add_option("--seed", bopt.seed, "random seed of every case")->capture_default_str();
+  babic->add_option("--reference", bopt.reference_dir, "folder with babic1990_tables.csv and babic1990_powerlaw.csv");
+  babic->add_flag("--quiet,-q", bopt.quiet, "no progress on stderr and no report on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : exit_bad_input;
   }
   if (run->parsed()) return run_command(config_path, out_dir, sets, force, quiet, threads);
+  if (babic->parsed()) {
+    if (limit_text == "elastic") bopt.limits = {partflow::FrictionLimit::elastic};
+    if (limit_text == "total") bopt.limits = {partflow::FrictionLimit::total};
+    std::stringstream ss(points_text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      const auto colon = item.find(':');
+      try {
+        if (colon == std::string::npos) throw std::invalid_argument(item);
+        bopt.points.emplace_back(std::stod(item.substr(0, colon)), std::stod(item.substr(colon + 1)));
+      } catch (const std::exception&) {
+        std::cerr << "partflow: error: --points: \"" << item << "\" is not B:C, e.g. 0.0707:0.5\n";
+        return exit_bad_input;
+      }
+    }
+    try {
+      return partflow::run_babic1990(bopt, std::filesystem::read_symlink("/proc/self/exe").string());
+    } catch (const std::exception& e) {
+      std::cerr << "partflow validate: " << e.what() << "\n";
+      return 1;
+    }
+  }
   std::cout << app.help();
   return 0;
 }

@@ -35,7 +35,8 @@ struct ContactForce {
   // Rates of energy dissipation (Babic eq 13) and stored energy (eq 12).
   double normal_damping_power;
   double tangential_damping_power;
-  double friction_power;
+  double friction_power;                   // force x slip rate of the slider
+  double friction_power_sliding_velocity;  // F_s |qdot| over sliding contacts (Babic eq 13 as printed)
   double normal_potential_energy;
   double tangential_potential_energy;
 };

@@ -42,13 +42,23 @@ struct SpringSlider {
       // direction and the spring is reset to carry exactly that force, with
       // no tangential damping (Babic section 2.1: "D_s = 0" while sliding).
       ft = (ft_mag > 0.0 ? cap / ft_mag : 0.0) * ft;
-      if (kt > 0.0) spring = -(1.0 / kt) * ft;
       out.sliding = true;
-      out.friction_power = -dot(ft, g.tangential_velocity);
+      // The slider dissipates the force times the slip, the part of this
+      // step's tangential displacement that the spring did not take up.
+      // Babic eq 13 counts F_s |qdot| instead, which also includes the power
+      // that goes into the springs of sliding contacts whose limit grows;
+      // the two differ in steady state by a few percent of Gamma, and only
+      // the slip form closes the energy balance of eq 17 (docs/theory.md).
+      const double trial_length = std::sqrt(dot(spring, spring));
+      if (kt > 0.0) spring = -(1.0 / kt) * ft;
+      const double slip = trial_length - std::sqrt(dot(spring, spring));
+      out.friction_power = dt > 0.0 ? cap * slip / dt : 0.0;
+      out.friction_power_sliding_velocity = -dot(ft, g.tangential_velocity);
       out.tangential_damping_power = 0.0;
     } else {
       out.sliding = false;
       out.friction_power = 0.0;
+      out.friction_power_sliding_velocity = 0.0;
       out.tangential_damping_power = ct * dot(g.tangential_velocity, g.tangential_velocity);
     }
     out.tangential_force = norm(ft);

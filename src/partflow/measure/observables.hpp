@@ -43,7 +43,8 @@ struct InstantSample {
   double tangential_potential_energy = 0.0;  // eq 12, tangential springs
   double normal_damping_rate = 0.0;      // eq 13, first term
   double tangential_damping_rate = 0.0;  // eq 13, second term
-  double friction_rate = 0.0;            // eq 13, third term
+  double friction_rate = 0.0;            // eq 13, third term, as slider force x slip rate
+  double friction_rate_eq13 = 0.0;       // eq 13, third term as printed: F_s |qdot|
   double mean_spin = 0.0;  // <omega_z>
   std::int64_t contacts = 0;
   std::int64_t sliding_contacts = 0;
@@ -69,6 +70,7 @@ void accumulate_contacts(const std::vector<PairSample<Dim>>& pairs, std::size_t 
     s.normal_damping_rate += p.contact.normal_damping_power;
     s.tangential_damping_rate += p.contact.tangential_damping_power;
     s.friction_rate += p.contact.friction_power;
+    s.friction_rate_eq13 += p.contact.friction_power_sliding_velocity;
   }
 }
 
@@ -99,7 +101,7 @@ void normalise(InstantSample<Dim>& s, double volume) {
     }
   for (double* q : {&s.translational_energy, &s.rotational_energy, &s.normal_potential_energy,
                     &s.tangential_potential_energy, &s.normal_damping_rate, &s.tangential_damping_rate,
-                    &s.friction_rate})
+                    &s.friction_rate, &s.friction_rate_eq13})
     *q *= inv;
 }
 

@@ -76,6 +76,7 @@ void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& 
   ts.add("dissipation.normal_damping", s.normal_damping_rate / sc.dissipation, k);
   ts.add("dissipation.tangential_damping", s.tangential_damping_rate / sc.dissipation, k);
   ts.add("dissipation.friction", s.friction_rate / sc.dissipation, k);
+  ts.add("dissipation.friction_eq13", s.friction_rate_eq13 / sc.dissipation, k);
   ts.add("dissipation.total", (s.normal_damping_rate + s.tangential_damping_rate + s.friction_rate) / sc.dissipation,
          k);
   ts.add("mean_spin", -s.mean_spin / sc.rate, k);  // Babic tabulates Omega scaled by -gammadot

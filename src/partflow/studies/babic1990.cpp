@@ -1,0 +1,404 @@
+#include "partflow/studies/babic1990.hpp"
+
+#include <spawn.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "partflow/io/config.hpp"
+#include "partflow/io/output.hpp"
+#include "partflow/studies/reference_table.hpp"
+#include "partflow/version.hpp"
+
+extern char** environ;
+
+namespace partflow {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Quantity {
+  const char* paper;    // column of babic1990_tables.csv
+  const char* summary;  // dotted key in summary.json
+  const char* label;
+};
+
+// Babic Tables 1-3, column by column, with the summary key that measures it.
+const std::vector<Quantity>& quantities() {
+  static const std::vector<Quantity> q = {
+      {"tau21", "stress.inertial.xy", "tau21*"},
+      {"tau11", "stress.inertial.xx", "tau11*"},
+      {"tau22", "stress.inertial.yy", "tau22*"},
+      {"c", "coordination_number", "c"},
+      {"T_t", "energy.translational", "T_t*"},
+      {"T_r", "energy.rotational", "T_r*"},
+      {"V", "energy.potential", "V*"},
+      {"Gamma_nd", "dissipation.normal_damping", "Gamma_nd*"},
+      {"Gamma_fr", "dissipation.friction", "Gamma_fr*"},
+      {"Gamma", "dissipation.total", "Gamma*"},
+      {"Omega", "mean_spin", "Omega*"},
+      {"f", "collision_frequency", "f*"},
+      {"c_over_ftc", "c_over_f_tc", "c/(f t_c)"},
+      {"E11", "fabric.xx", "E11"},
+      {"E22", "fabric.yy", "E22"},
+      {"E21", "fabric.xy", "E21"},
+      {"beta_s", "slip_fraction", "beta_s"},
+  };
+  return q;
+}
+
+std::string case_name(double B, double C, FrictionLimit limit) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "B%g_C%.3f_%s", B, C, to_string(limit));
+  return buf;
+}
+
+const nlohmann::json* lookup(const nlohmann::json& s, const std::string& dotted) {
+  const nlohmann::json* j = &s;
+  std::stringstream ss(dotted);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    if (!j->is_object() || !j->contains(part)) return nullptr;
+    j = &(*j)[part];
+  }
+  return j;
+}
+
+double mean_of(const nlohmann::json& s, const std::string& key) {
+  const auto* v = lookup(s, key);
+  return v && (*v)["mean"].is_number() ? (*v)["mean"].get<double>() : NAN;
+}
+double stderr_of(const nlohmann::json& s, const std::string& key) {
+  const auto* v = lookup(s, key);
+  return v && (*v)["stderr"].is_number() ? (*v)["stderr"].get<double>() : NAN;
+}
+
+std::string fmt(double x, int digits = 3) {
+  if (!std::isfinite(x)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+/// Agreement classes of the validation issue, from long runs of an
+/// independent code (friction limit "total"); docs/validation/babic1990.md.
+std::string expectation(double B, double C) {
+  auto is = [](double a, double b) { return std::abs(a - b) < 1e-9; };
+  if ((is(B, 0.0707) && (is(C, 0.5) || is(C, 0.7))) || (is(B, 0.01) && (is(C, 0.5) || is(C, 0.8)))) return "tight";
+  if ((is(B, 0.0707) && is(C, 0.9)) || (is(B, 0.001) && is(C, 0.5))) return "loose";
+  if (is(B, 0.001) && is(C, 0.8)) return "intermittent";
+  if ((is(B, 0.01) && (is(C, 0.7) || is(C, 0.85))) || (is(B, 0.0707) && is(C, 0.8))) return "disputed";
+  return "";
+}
+
+double tolerance_of(const std::string& cls) {
+  if (cls == "tight") return 0.05;
+  if (cls == "loose") return 0.15;
+  if (cls == "intermittent") return 0.40;
+  return NAN;
+}
+
+}  // namespace
+
+std::string babic1990_case_config(double B, double C, FrictionLimit limit, std::int64_t steps, std::uint64_t seed) {
+  std::ostringstream os;
+  os.precision(10);
+  // Babic section 3.2 and Appendix B: N = 30, R = 1 (our d = 1: only the
+  // dimensionless groups matter), hexagonal start with a fluctuation v' and
+  // the linear mean profile, e = 0.8, mu = 0.5, K_s/K_n = 0.8, zeta_s = 0,
+  // dt = t_c/50. The first 10% of the run is excluded from the averages.
+  os << "[system]\ndimension = 2\nparticles = 30\nsolid_fraction = " << C << "\n"
+     << "[contact]\nmodel = \"linear\"\nB = " << B << "\nrestitution = 0.8\nfriction = 0.5\n"
+     << "tangential_stiffness_ratio = 0.8\ntangential_damping_ratio = 0.0\nfriction_limit = \"" << to_string(limit)
+     << "\"\n"
+     << "[shear]\nrate = 1.0\n"
+     << "[run]\nsteps = " << steps << "\ninitial = \"hexagonal\"\nfluctuation = 0.5\nseed = " << seed
+     << "\ndt_fraction = 0.02\n"
+     << "warmup_strain = " << 0.1 * static_cast<double>(steps) * 0.0445 * B << "\n";
+  return os.str();
+}
+
+int run_babic1990(const Babic1990Options& o, const std::string& executable) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string ref_dir = o.reference_dir.empty() ? std::string(build_info::source_dir) + "/data/reference"
+                                                      : o.reference_dir;
+  const ReferenceTable table = read_reference_table(ref_dir + "/babic1990_tables.csv");
+  fs::create_directories(fs::path(o.output_dir) / "cases");
+
+  struct Job {
+    double B, C;
+    FrictionLimit limit;
+    std::int64_t steps;
+    fs::path dir;
+    bool done = false, ok = false;
+  };
+  std::vector<Job> jobs;
+  for (FrictionLimit limit : o.limits)
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      const double B = table.at(r, "B"), C = table.at(r, "C");
+      if (!o.points.empty()) {
+        bool wanted = false;
+        for (auto [b, c] : o.points) wanted |= std::abs(b - B) < 1e-9 && std::abs(c - C) < 1e-9;
+        if (!wanted) continue;
+      }
+      const auto steps = static_cast<std::int64_t>(std::llround(table.at(r, "steps_k") * 1000.0 * o.length));
+      jobs.push_back({B, C, limit, steps, fs::path(o.output_dir) / "cases" / case_name(B, C, limit)});
+    }
+  if (jobs.empty()) {
+    std::fprintf(stderr, "partflow validate: no case matches --points\n");
+    return 2;
+  }
+
+  // Resume: a case whose finished summary holds exactly this configuration is kept.
+  for (auto& j : jobs) {
+    fs::create_directories(j.dir);
+    const std::string text = babic1990_case_config(j.B, j.C, j.limit, j.steps, o.seed);
+    const std::string resolved = load_config(text, "case", {}).resolved_toml;
+    std::ifstream in(j.dir / "summary.json");
+    if (in) {
+      try {
+        const auto s = nlohmann::json::parse(in);
+        if (s.value("complete", false) && s["config"] == resolved) j.done = j.ok = true;
+      } catch (const std::exception&) {
+      }
+    }
+    if (!j.done) write_file_atomic(j.dir.string(), "case.toml", text);
+  }
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t parallel = o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores;
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0, finished = 0;
+  const std::size_t todo = static_cast<std::size_t>(std::count_if(jobs.begin(), jobs.end(), [](const Job& j) { return !j.done; }));
+  if (!o.quiet)
+    std::fprintf(stderr, "partflow validate babic1990: %zu cases (%zu to run, %zu kept from an earlier run), %zu at a time\n",
+                 jobs.size(), todo, jobs.size() - todo, parallel);
+  while (true) {
+    while (running.size() < parallel && next < jobs.size()) {
+      Job& j = jobs[next++];
+      if (j.done) continue;
+      const std::string cfg = (j.dir / "case.toml").string(), out = j.dir.string(), log = (j.dir / "run.log").string();
+      std::vector<std::string> args = {executable, "run", cfg, "--out", out, "--force", "--quiet", "--threads", "1"};
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      posix_spawn_file_actions_t fa;
+      posix_spawn_file_actions_init(&fa);
+      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+      pid_t pid;
+      const int rc = posix_spawn(&pid, executable.c_str(), &fa, nullptr, argv.data(), environ);
+      posix_spawn_file_actions_destroy(&fa);
+      if (rc != 0) {
+        std::fprintf(stderr, "partflow validate: cannot start %s: %s\n", executable.c_str(), std::strerror(rc));
+        return 1;
+      }
+      running[pid] = static_cast<std::size_t>(&j - jobs.data());
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    Job& j = jobs[it->second];
+    running.erase(it);
+    j.done = true;
+    j.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    ++finished;
+    if (!o.quiet) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "  [%zu/%zu] %s %s  (%.0f s elapsed)\n", finished, todo, case_name(j.B, j.C, j.limit).c_str(),
+                   j.ok ? "done" : "FAILED (see run.log)", el);
+    }
+  }
+
+  nlohmann::json results;
+  results["partflow_version"] = version_string();
+  results["length_factor"] = o.length;
+  results["seed"] = o.seed;
+  results["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  results["jobs"] = parallel;
+  {
+    const std::time_t now = std::time(nullptr);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    results["date"] = buf;
+  }
+  bool all_ok = true;
+  for (const auto& j : jobs) {
+    nlohmann::json c = {{"B", j.B}, {"C", j.C}, {"friction_limit", to_string(j.limit)}, {"steps", j.steps},
+                        {"dir", j.dir.string()}, {"ok", j.ok}};
+    if (j.ok) {
+      std::ifstream in(j.dir / "summary.json");
+      c["summary"] = nlohmann::json::parse(in);
+      c["summary"].erase("config");
+    }
+    all_ok &= j.ok;
+    results["cases"].push_back(c);
+  }
+  write_file_atomic(o.output_dir, "results.json", results.dump(1) + "\n");
+  const std::string report = babic1990_report(results, ref_dir);
+  const std::string report_path = o.report_path.empty() ? (fs::path(o.output_dir) / "babic1990.md").string() : o.report_path;
+  {
+    const fs::path rp(report_path);
+    if (rp.has_parent_path()) fs::create_directories(rp.parent_path());
+    write_file_atomic(rp.has_parent_path() ? rp.parent_path().string() : ".", rp.filename().string(), report);
+  }
+  // Figures in the manner of Babic figs 4-12 (python3-matplotlib).
+  const fs::path script = fs::path(build_info::source_dir) / "scripts" / "plot_babic1990.py";
+  if (fs::exists(script)) {
+    const fs::path fig_dir = fs::path(report_path).parent_path() / "figures";
+    const std::string cmd = "python3 '" + script.string() + "' '" + (fs::path(o.output_dir) / "results.json").string() +
+                            "' '" + ref_dir + "' '" + fig_dir.string() + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "partflow validate: figures failed: %s\n", cmd.c_str());
+  }
+  if (!o.quiet) std::printf("%s", report.c_str());
+  return all_ok ? 0 : 1;
+}
+
+std::string babic1990_report(const nlohmann::json& results, const std::string& reference_dir) {
+  const ReferenceTable table = read_reference_table(reference_dir + "/babic1990_tables.csv");
+  const ReferenceTable fits = read_reference_table(reference_dir + "/babic1990_powerlaw.csv");
+  auto paper_row = [&](double B, double C) -> std::ptrdiff_t {
+    for (std::size_t r = 0; r < table.rows.size(); ++r)
+      if (std::abs(table.at(r, "B") - B) < 1e-9 && std::abs(table.at(r, "C") - C) < 1e-9)
+        return static_cast<std::ptrdiff_t>(r);
+    return -1;
+  };
+  std::ostringstream md;
+  md << "# Validation: Babic, Shen & Shen (1990), Tables 1-4\n\n"
+     << "Generated by `partflow validate babic1990` (partflow " << results["partflow_version"].get<std::string>()
+     << ", " << results["date"].get<std::string>() << ", " << fmt(results["wall_time_s"].get<double>(), 4)
+     << " s wall time with " << results["jobs"] << " concurrent runs). Set-up of the paper (section 3.2, Appendix B): "
+     << "N = 30 disks, hexagonal start, e = 0.8 (zeta_n = 0.0709), mu = 0.5, K_s/K_n = 0.8, zeta_s = 0, dt = t_c/50. "
+     << "Run length: " << results["length_factor"] << " x the paper's (its steps_k column); the first 10% of each run is "
+     << "excluded from the averages. Each cell: ours +- standard error (block averaging), the paper's value, and "
+     << "ours/paper. The paper's elastic friction limit (eq A22, `friction_limit = \"elastic\"`) and the total-force "
+     << "limit (`\"total\"`) are reported side by side.\n\n";
+
+  std::map<std::string, std::vector<const nlohmann::json*>> by_limit;
+  for (const auto& c : results["cases"]) by_limit[c["friction_limit"].get<std::string>()].push_back(&c);
+  for (const auto& [limit, cases] : by_limit) {
+    md << "## friction_limit = \"" << limit << "\"\n\n";
+    std::vector<double> Bs;
+    for (const auto* c : cases)
+      if (std::find(Bs.begin(), Bs.end(), (*c)["B"].get<double>()) == Bs.end()) Bs.push_back((*c)["B"].get<double>());
+    for (double B : Bs) {
+      md << "### B = " << B << "\n\n";
+      for (const auto& group : std::vector<std::vector<std::size_t>>{{0, 1, 2, 3}, {4, 5, 6, 9, 7, 8}, {10, 11, 12}, {13, 14, 15, 16}}) {
+        md << "| C | class |";
+        for (auto q : group) md << " " << quantities()[q].label << " |";
+        md << "\n|---|---|";
+        for (std::size_t k = 0; k < group.size(); ++k) md << "---|";
+        md << "\n";
+        for (const auto* c : cases) {
+          if ((*c)["B"].get<double>() != B) continue;
+          const double C = (*c)["C"].get<double>();
+          const auto r = paper_row(B, C);
+          md << "| " << fmt(C) << " | " << expectation(B, C) << " |";
+          for (auto q : group) {
+            const Quantity& qu = quantities()[q];
+            if (!(*c)["ok"].get<bool>()) {
+              md << " failed |";
+              continue;
+            }
+            const double ours = mean_of((*c)["summary"], qu.summary), se = stderr_of((*c)["summary"], qu.summary);
+            const double paper = r >= 0 ? table.at(static_cast<std::size_t>(r), qu.paper) : NAN;
+            md << " " << fmt(ours) << " +- " << fmt(se, 2) << " / " << fmt(paper) << " (" << fmt(ours / paper, 3) << ") |";
+          }
+          md << "\n";
+        }
+        md << "\n";
+      }
+    }
+    // Agreement with the expectations of the validation issue.
+    md << "### Agreement classes (tau21*, tau11*, tau22*; c at tight points)\n\n"
+       << "tight: within 5%; loose: 15%; intermittent: 40%, each widened by 2 standard errors of our run. "
+       << "Disputed points are reported, not judged.\n\n| B | C | class | worst |ours/paper - 1| | within? | energy balance (eq 17) |\n|---|---|---|---|---|---|\n";
+    for (const auto* c : cases) {
+      const double B = (*c)["B"].get<double>(), C = (*c)["C"].get<double>();
+      const std::string cls = expectation(B, C);
+      if (!(*c)["ok"].get<bool>()) continue;
+      const auto& s = (*c)["summary"];
+      const auto r = paper_row(B, C);
+      double worst = 0.0;
+      bool within = true;
+      std::vector<const char*> keys = {"tau21", "tau11", "tau22"};
+      if (cls == "tight") keys.push_back("c");
+      for (const char* col : keys) {
+        const Quantity* q = nullptr;
+        for (const auto& qq : quantities())
+          if (std::string(qq.paper) == col) q = &qq;
+        const double paper = table.at(static_cast<std::size_t>(r), col);
+        const double ours = mean_of(s, q->summary), se = stderr_of(s, q->summary);
+        const double dev = std::abs(ours / paper - 1.0);
+        worst = std::max(worst, dev);
+        const double tol = (std::string(col) == "c" ? 0.07 : tolerance_of(cls));
+        if (std::isfinite(tol) && std::abs(ours - paper) > tol * std::abs(paper) + 2.0 * se) within = false;
+      }
+      md << "| " << B << " | " << fmt(C) << " | " << (cls.empty() ? "-" : cls) << " | " << fmt(100 * worst, 3) << "% | "
+         << (cls.empty() || cls == "disputed" ? "-" : (within ? "yes" : "**no**")) << " | "
+         << fmt(100 * mean_of(s, "energy_balance_residual"), 2) << "% +- " << fmt(100 * stderr_of(s, "energy_balance_residual"), 2)
+         << "% |\n";
+    }
+    md << "\n";
+    // Phase change (Babic section 4): jump in c between C = 0.825 and 0.85.
+    md << "### Phase change in coordination number (C = 0.825 -> 0.85)\n\n| B | c(0.825) | c(0.85) | ratio | paper ratio |\n|---|---|---|---|---|\n";
+    for (double B : {0.001, 0.01, 0.0707}) {
+      double lo = NAN, hi = NAN;
+      for (const auto* c : cases) {
+        if (!(*c)["ok"].get<bool>() || std::abs((*c)["B"].get<double>() - B) > 1e-9) continue;
+        const double C = (*c)["C"].get<double>();
+        if (std::abs(C - 0.825) < 1e-9) lo = mean_of((*c)["summary"], "coordination_number");
+        if (std::abs(C - 0.85) < 1e-9) hi = mean_of((*c)["summary"], "coordination_number");
+      }
+      const auto r1 = paper_row(B, 0.825), r2 = paper_row(B, 0.85);
+      if (std::isfinite(lo) && std::isfinite(hi))
+        md << "| " << B << " | " << fmt(lo) << " | " << fmt(hi) << " | " << fmt(hi / lo) << " | "
+           << fmt(table.at(static_cast<std::size_t>(r2), "c") / table.at(static_cast<std::size_t>(r1), "c")) << " |\n";
+    }
+    md << "\n";
+    // Table 4: tau_ij* = a B^-n over the three B values.
+    md << "### Power-law fits tau_ij* = a B^(-n) (Table 4)\n\n| C | n21 | a21 | n11 | a11 | n22 | a22 |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t r = 0; r < fits.rows.size(); ++r) {
+      const double C = fits.at(r, "C");
+      std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> xy;
+      for (const auto* c : cases) {
+        if (!(*c)["ok"].get<bool>() || std::abs((*c)["C"].get<double>() - C) > 1e-9) continue;
+        for (auto [col, key] : {std::pair{"21", "stress.inertial.xy"}, {"11", "stress.inertial.xx"}, {"22", "stress.inertial.yy"}}) {
+          xy[col].first.push_back((*c)["B"].get<double>());
+          xy[col].second.push_back(mean_of((*c)["summary"], key));
+        }
+      }
+      md << "| " << fmt(C);
+      for (const char* col : {"21", "11", "22"}) {
+        const auto& [x, y] = xy[col];
+        if (x.size() < 2) {
+          md << " | - | -";
+          continue;
+        }
+        const auto [a, n] = fit_power_law(x, y);
+        md << " | " << fmt(n) << " (" << fmt(fits.at(r, std::string("n") + col)) << ") | " << fmt(a) << " ("
+           << fmt(fits.at(r, std::string("a") + col)) << ")";
+      }
+      md << " |\n";
+    }
+    md << "\n(ours, paper in parentheses)\n\n";
+  }
+  md << "Figures: `figures/` next to this report (tau* vs C, tau* vs B, c vs C, in the manner of Babic figs 4-12).\n";
+  return md.str();
+}
+
+}  // namespace partflow

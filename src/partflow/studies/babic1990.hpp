@@ -1,0 +1,39 @@
+// The Babic, Shen & Shen (1990) validation: the 30 cases of Tables 1-3
+// (B = 0.001, 0.01, 0.0707 x C = 0.5 ... 0.9), run with the paper's set-up,
+// compared quantity by quantity with the tables, with the power-law fits
+// of Table 4 and the phase change in coordination number.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "partflow/contact/tangential.hpp"
+
+namespace partflow {
+
+struct Babic1990Options {
+  std::string output_dir = "validation-babic1990";
+  std::string reference_dir;  // holds babic1990_tables.csv, babic1990_powerlaw.csv
+  std::string report_path;    // default: output_dir/babic1990.md
+  std::vector<std::pair<double, double>> points;  // (B, C); empty = all 30
+  std::vector<FrictionLimit> limits = {FrictionLimit::elastic, FrictionLimit::total};
+  double length = 3.0;  // run length as a multiple of the paper's (Tables 1-3, steps_k)
+  int jobs = 0;         // concurrent runs; 0 = number of cores
+  std::uint64_t seed = 1;
+  bool quiet = false;
+};
+
+/// The configuration text of one case (Babic section 3.2 set-up).
+std::string babic1990_case_config(double B, double C, FrictionLimit limit, std::int64_t steps, std::uint64_t seed);
+
+/// Run (or resume) every case as a child process of `executable`, then
+/// write results.json, the markdown report and, if python3 is available, the
+/// figures. Returns 0 when every case ran, 1 otherwise.
+int run_babic1990(const Babic1990Options& options, const std::string& executable);
+
+/// Build the markdown report from the collected results (results.json).
+std::string babic1990_report(const nlohmann::json& results, const std::string& reference_dir);
+
+}  // namespace partflow
