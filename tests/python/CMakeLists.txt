@@ -1,0 +1,31 @@
+# Python tests: read the outputs back with the tools users read them with
+# (h5py, xml.etree for the XDMF, a LAMMPS-dump parser, matplotlib).
+# PARTFLOW_PYTHON: an interpreter with h5py, numpy and matplotlib; found
+# among python3 on PATH and /usr/bin/python3 (Debian's python3-h5py) unless set.
+if(NOT PARTFLOW_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  set(_partflow_py_candidates)
+  if(Python3_Interpreter_FOUND)
+    list(APPEND _partflow_py_candidates ${Python3_EXECUTABLE})
+  endif()
+  list(APPEND _partflow_py_candidates /usr/bin/python3)
+  foreach(_py IN LISTS _partflow_py_candidates)
+    execute_process(COMMAND ${_py} -c "import h5py, numpy, matplotlib" RESULT_VARIABLE _rc OUTPUT_QUIET ERROR_QUIET)
+    if(_rc EQUAL 0)
+      set(PARTFLOW_PYTHON ${_py} CACHE FILEPATH "Python with h5py, numpy and matplotlib for the Python tests")
+      break()
+    endif()
+  endforeach()
+endif()
+
+if(PARTFLOW_PYTHON)
+  add_test(NAME python.snapshot_outputs
+           COMMAND ${PARTFLOW_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_outputs_test.py
+                   $<TARGET_FILE:partflow> ${PROJECT_SOURCE_DIR}/scripts/plot_configuration.py)
+  set_tests_properties(python.snapshot_outputs PROPERTIES TIMEOUT 300 LABELS python)
+else()
+  message(WARNING "partflow: no Python with h5py, numpy and matplotlib (apt-get install python3-h5py "
+                  "python3-matplotlib, or -DPARTFLOW_PYTHON=...); python.snapshot_outputs is reported as skipped")
+  add_test(NAME python.snapshot_outputs COMMAND ${CMAKE_COMMAND} -E echo "skipped: no Python with h5py")
+  set_tests_properties(python.snapshot_outputs PROPERTIES SKIP_REGULAR_EXPRESSION "skipped" LABELS python)
+endif()
