@@ -22,7 +22,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"run",
        {"strain", "steps", "warmup_strain", "dt_fraction", "seed", "initial", "fluctuation", "grow_strain",
         "initial_file", "threads"}},
-      {"output", {"sample_interval", "snapshot_interval", "progress_interval"}},
+      {"output", {"sample_interval", "snapshot_interval", "progress_interval", "solidlike_age", "profile_bins"}},
       {"neighbor", {"skin"}},
   };
   return s;
@@ -413,6 +413,15 @@ RunConfig load_config(const std::string& toml_text, const std::string& source,
     c.output.progress_interval = *s;
   }
 
+  if (auto s = r.number("output", "solidlike_age")) {
+    r.require(*s >= 0.0, "output.solidlike_age", *s, "solidlike_age >= 0 (in binary collision times T_bc)");
+    c.output.solidlike_age = *s;
+  }
+  if (auto b = r.integer("output", "profile_bins")) {
+    r.require(*b >= 0 && *b <= 10000, "output.profile_bins", static_cast<double>(*b), "0 (automatic) or 1..10000");
+    c.output.profile_bins = static_cast<int>(*b);
+  }
+
   // [neighbor]
   if (auto s = r.number("neighbor", "skin")) {
     r.require(*s > 0.0 && *s <= 2.0, "neighbor.skin", *s, "0 < skin <= 2 (in mean diameters)");
@@ -473,7 +482,9 @@ RunConfig load_config(const std::string& toml_text, const std::string& source,
   out.insert("run", run);
   out.insert("output", toml::table{{"sample_interval", c.output.sample_interval},
                                    {"snapshot_interval", c.output.snapshot_interval},
-                                   {"progress_interval", c.output.progress_interval}});
+                                   {"progress_interval", c.output.progress_interval},
+                                   {"solidlike_age", c.output.solidlike_age},
+                                   {"profile_bins", c.output.profile_bins}});
   out.insert("neighbor", toml::table{{"skin", c.neighbor.skin}});
   std::ostringstream os;
   os << out << "\n";

@@ -22,6 +22,7 @@ template <int Dim>
 struct PairSample {
   Vec<Dim> branch;  // x_j - x_i, minimum image
   ContactForce<Dim> contact;
+  std::int64_t age_steps = 0;  // steps since the contact began
   bool touching = false;
 };
 
@@ -48,18 +49,24 @@ struct InstantSample {
   double mean_spin = 0.0;  // <omega_z>
   std::int64_t contacts = 0;
   std::int64_t sliding_contacts = 0;
+  std::int64_t solidlike_contacts = 0;  // not sliding and older than the solidlike age (seed 000)
   Tensor<Dim> fabric_sum{};  // sum over contacts of k_i k_j
 };
 
 /// Fill the contact part of a sample from the pair buffer (serial, in pair
 /// order, so the result does not depend on the thread count).
+/// A contact is solidlike when F_t < mu F_n (it is not sliding) and it has
+/// lasted longer than `solidlike_age_steps` (seed 000, slide "order
+/// parameter": 1.1 t_bc, after Volfson et al. 2003).
 template <int Dim>
-void accumulate_contacts(const std::vector<PairSample<Dim>>& pairs, std::size_t count, InstantSample<Dim>& s) {
+void accumulate_contacts(const std::vector<PairSample<Dim>>& pairs, std::size_t count, std::int64_t solidlike_age_steps,
+                         InstantSample<Dim>& s) {
   for (std::size_t k = 0; k < count; ++k) {
     const auto& p = pairs[k];
     if (!p.touching) continue;
     ++s.contacts;
     if (p.contact.sliding) ++s.sliding_contacts;
+    else if (p.age_steps > solidlike_age_steps) ++s.solidlike_contacts;
     for (int a = 0; a < Dim; ++a)
       for (int b = 0; b < Dim; ++b) s.contact_flux[a][b] += p.branch[a] * p.contact.force[b];
     const double len = norm(p.branch);

@@ -82,6 +82,8 @@ void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& 
   ts.add("mean_spin", -s.mean_spin / sc.rate, k);  // Babic tabulates Omega scaled by -gammadot
   ts.add("slip_fraction", s.contacts ? static_cast<double>(s.sliding_contacts) / static_cast<double>(s.contacts) : 0.0,
          k);
+  ts.add("order_parameter",
+         s.contacts ? static_cast<double>(s.solidlike_contacts) / static_cast<double>(s.contacts) : 0.0, k);
   for (const auto& [name, ab] : tensor_components<Dim>())
     ts.add("fabric." + name, s.contacts ? s.fabric_sum[ab[0]][ab[1]] / static_cast<double>(s.contacts) : 0.0, k);
   // Both partners of an ended contact took part in a collision (docs/outputs.md).

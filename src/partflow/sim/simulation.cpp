@@ -1,6 +1,7 @@
 #include "partflow/sim/simulation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace partflow {
@@ -22,6 +23,8 @@ void Simulation<Dim>::finish_setup() {
   const double lightest = *std::min_element(particles_.mass.begin(), particles_.mass.end());
   derived_ = derive_parameters(config_, lightest);
   law_ = make_contact_law(config_, derived_);
+  solidlike_age_steps_ = static_cast<std::int64_t>(
+      std::floor(config_.output.solidlike_age * derived_.binary_collision_time / derived_.dt));
   neighbors_.skin = config_.neighbor.skin * config_.system.diameter;
   const double range = NeighborList<Dim>::list_range(particles_, neighbors_.skin);
   for (int a = 0; a < Dim; ++a)
@@ -88,7 +91,7 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
     sample->time = time_;
     sample->strain = g * time_;
     accumulate_particles(p, box_, *sample);
-    accumulate_contacts(pair_samples_, neighbors_.pairs(), *sample);
+    accumulate_contacts(pair_samples_, neighbors_.pairs(), solidlike_age_steps_, *sample);
     normalise(*sample, box_.volume());
   }
 }
@@ -109,8 +112,10 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
   const double dt = derived_.dt;
   const std::int64_t now = step_;
   std::int64_t ended = 0, duration = 0;
+  std::int64_t* histogram = events_.duration_histogram.data();
   double max_overlap = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : ended, duration) reduction(max : max_overlap) if (npairs > 8192)
+#pragma omp parallel for schedule(static) reduction(+ : ended, duration, histogram[:duration_bins]) \
+    reduction(max : max_overlap) if (npairs > 8192)
   for (std::size_t k = 0; k < npairs; ++k) {
     const std::uint32_t i = nl.first[k], j = nl.partner[k];
     auto& h = nl.history[k];
@@ -123,7 +128,9 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
     if (dist2 >= rsum * rsum) {
       if (h.in_contact) {
         ++ended;
-        duration += now - h.contact_start;
+        const std::int64_t lasted = now - h.contact_start;
+        duration += lasted;
+        ++histogram[std::min<int>(duration_bins - 1, std::bit_width(static_cast<std::uint64_t>(lasted)))];
         h = ContactHistory<Dim>{};
       }
       out = PairForce<Dim>{};
@@ -152,7 +159,7 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
     out.torque_first = torque_of(p.radius[i] * g.normal, -cf.force);
     out.torque_partner = torque_of(-p.radius[j] * g.normal, cf.force);
     max_overlap = std::max(max_overlap, g.overlap / g.contact_diameter);
-    if (sample) pair_samples_[k] = PairSample<Dim>{r, cf, true};
+    if (sample) pair_samples_[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
   }
   events_.ended += ended;
   events_.duration_steps += duration;
@@ -185,7 +192,8 @@ void Simulation<Dim>::gather_forces() {
 template <int Dim>
 ContactEvents Simulation<Dim>::take_events() {
   const ContactEvents e = events_;
-  events_ = ContactEvents{};
+  events_.ended = events_.duration_steps = 0;
+  events_.duration_histogram.fill(0);
   return e;
 }
 

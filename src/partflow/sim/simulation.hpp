@@ -9,6 +9,7 @@
 // pair buffer) -> gather per particle (parallel, fixed order) -> half kick.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <random>
@@ -33,11 +34,16 @@ struct PairForce {
   Spin<Dim> torque_partner;
 };
 
+/// Bins of the contact-duration histogram: bin b holds durations of
+/// 2^(b-1) <= steps < 2^b (bin 0: zero steps).
+inline constexpr int duration_bins = 40;
+
 /// Contact-end events since the last sample. Counted in integers so that
 /// the parallel reduction is exact and thread-count independent.
 struct ContactEvents {
   std::int64_t ended = 0;           // contacts that ended
   std::int64_t duration_steps = 0;  // summed durations of those contacts, in steps
+  std::array<std::int64_t, duration_bins> duration_histogram{};
 };
 
 /// One touching pair as of the last force pass (snapshots, pictures).
@@ -74,6 +80,9 @@ class Simulation {
   /// Largest overlap relative to the pair diameter at the last force pass.
   double max_relative_overlap() const { return max_relative_overlap_; }
 
+  /// Per-pair samples of the last sampling step (valid for neighbors().pairs()).
+  const std::vector<PairSample<Dim>>& pair_samples() const { return pair_samples_; }
+
   /// The touching pairs and their forces as of the last step.
   std::vector<ContactRecord<Dim>> contacts() const;
 
@@ -95,6 +104,7 @@ class Simulation {
   double time_ = 0.0;
   std::int64_t step_ = 0;
   double max_relative_overlap_ = 0.0;
+  std::int64_t solidlike_age_steps_ = 0;
 
   void finish_setup();
   void update_radii();

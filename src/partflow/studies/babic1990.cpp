@@ -260,7 +260,10 @@ int run_babic1990(const Babic1990Options& o, const std::string& executable) {
   const fs::path script = fs::path(build_info::source_dir) / "scripts" / "plot_babic1990.py";
   if (fs::exists(script)) {
     const fs::path fig_dir = fs::path(report_path).parent_path() / "figures";
-    const std::string cmd = "python3 '" + script.string() + "' '" + (fs::path(o.output_dir) / "results.json").string() +
+    // Debian's interpreter carries python3-matplotlib; a python3 earlier on
+    // PATH (pyenv, venv) may not.
+    const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script.string() + "' '" + (fs::path(o.output_dir) / "results.json").string() +
                             "' '" + ref_dir + "' '" + fig_dir.string() + "'";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "partflow validate: figures failed: %s\n", cmd.c_str());
   }
