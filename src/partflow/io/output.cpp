@@ -88,6 +88,14 @@ nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, cons
       put(s, "stress.elastic." + name.substr(16), value_json(m.mean / d.k_star, m.stderr_ / d.k_star, m.blocks));
     }
   }
+  // Streaming (kinetic) share of each stress component (seed 000: < 3% in
+  // the intermediate and dense regimes).
+  for (const auto& name : ts.names) {
+    if (name.rfind("stress_kinetic.inertial.", 0) != 0) continue;
+    const std::string comp = name.substr(24);
+    const auto [fr, fre] = ratio(avg.at(name), avg.at("stress.inertial." + comp));
+    put(s, "streaming_fraction." + comp, value_json(fr, fre, avg.at(name).blocks));
+  }
   const auto& xy = avg.at("stress.inertial.xy");
   const auto& yy = avg.at("stress.inertial.yy");
   const auto [sr, sre] = ratio(xy, yy);

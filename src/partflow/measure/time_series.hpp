@@ -54,7 +54,7 @@ inline Scales scales_of(const RunConfig& c) {
 /// since the previous sample (interval `interval_time`).
 template <int Dim>
 void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& s, const ContactEvents& ev,
-                   double interval_time, std::size_t particles, const Scales& sc) {
+                   double interval_time, std::size_t particles, double shear_band_indicator, const Scales& sc) {
   ts.step.push_back(step);
   std::size_t k = 0;
   ts.add("time", s.time, k);
@@ -88,6 +88,7 @@ void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& 
     ts.add("fabric." + name, s.contacts ? s.fabric_sum[ab[0]][ab[1]] / static_cast<double>(s.contacts) : 0.0, k);
   // Both partners of an ended contact took part in a collision (docs/outputs.md).
   ts.add("collision_frequency", 2.0 * static_cast<double>(ev.ended) / (n * interval_time) / sc.rate, k);
+  ts.add("shear_band_indicator", shear_band_indicator, k);
   ts.add("contacts_ended", static_cast<double>(ev.ended), k);
   ts.add("contact_duration_steps", static_cast<double>(ev.duration_steps), k);
 }

@@ -9,6 +9,7 @@
 
 #include "partflow/io/output.hpp"
 #include "partflow/io/snapshot.hpp"
+#include "partflow/measure/distributions.hpp"
 #include "partflow/sim/simulation.hpp"
 
 namespace partflow {
@@ -37,14 +38,20 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
     snapshots.emplace(*dir);
     snapshots->write(sim);
   }
+  Distributions<Dim> distributions(sim.box(), c.system.diameter, c.output.profile_bins, sim.particles().size());
   for (std::int64_t s = 1; s <= d.total_steps; ++s) {
     const bool take = (s % d.sample_every == 0) || s == d.total_steps;
     sim.step(take ? &sample : nullptr);
     if (take) {
       const ContactEvents ev = sim.take_events();
+      const double band =
+          Distributions<Dim>::shear_band_indicator(sim.particles(), sim.box(), distributions.profile_bins());
       append_sample(r.series, s, sample, ev, static_cast<double>(s - last_sample_step) * d.dt, sim.particles().size(),
-                    sc);
+                    band, sc);
       if (s <= d.warmup_steps) r.series.first_averaged_sample = static_cast<std::int64_t>(r.series.samples());
+      else
+        distributions.add(sim.particles(), sim.box(), sim.pair_samples(), sim.neighbors().first,
+                          sim.neighbors().partner, sim.neighbors().pairs(), ev);
       last_sample_step = s;
     }
     if (snapshots && (s % d.snapshot_every == 0 || s == d.total_steps)) snapshots->write(sim);
@@ -59,6 +66,7 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
   for (int a = 0; a < Dim; ++a) info.box.push_back(sim.box().length(a));
   info.neighbor_builds = static_cast<std::size_t>(sim.neighbors().builds);
   r.summary = make_summary(c, d, r.series, info);
+  r.summary["distributions"] = distributions.to_json(sim.box(), d.dt, d.binary_collision_time);
   if (dir) write_run_outputs(*dir, c, r.summary, r.series);
   return r;
 }
