@@ -1,0 +1,91 @@
+// Babic, Shen & Shen (1990), J. Fluid Mech. 219, Tables 1-3: a reduced but
+// real version of `partflow validate babic1990` (the full table, longer
+// runs and both friction limits are in docs/validation/babic1990.md).
+//
+// Tolerances: the validation issue's bands from long runs of an
+// independent code (tight: 5% on the stresses, 7% on c), widened by the
+// scatter of these shorter runs, measured by the block-averaged standard
+// error of each run: |ours - paper| <= band |paper| + 3 se.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "partflow/io/config.hpp"
+#include "partflow/sim/run_case.hpp"
+#include "partflow/studies/babic1990.hpp"
+#include "partflow/studies/reference_table.hpp"
+
+namespace partflow {
+namespace {
+
+const ReferenceTable& table() {
+  static const ReferenceTable t = read_reference_table(std::string(PARTFLOW_SOURCE_DIR) + "/data/reference/babic1990_tables.csv");
+  return t;
+}
+
+double paper(double B, double C, const std::string& column) {
+  for (std::size_t r = 0; r < table().rows.size(); ++r)
+    if (std::abs(table().at(r, "B") - B) < 1e-9 && std::abs(table().at(r, "C") - C) < 1e-9) return table().at(r, column);
+  ADD_FAILURE() << "no row B = " << B << ", C = " << C;
+  return NAN;
+}
+
+nlohmann::json run(double B, double C, std::int64_t steps, FrictionLimit limit = FrictionLimit::elastic) {
+  return run_case(load_config(babic1990_case_config(B, C, limit, steps, 1), "babic1990", {}), std::nullopt).summary;
+}
+
+struct Value {
+  double mean, se;
+};
+Value get(const nlohmann::json& s, const std::string& a, const std::string& b = "", const std::string& c = "") {
+  const nlohmann::json& v = c.empty() ? (b.empty() ? s[a] : s[a][b]) : s[a][b][c];
+  return {v["mean"].get<double>(), v["stderr"].get<double>()};
+}
+
+void expect_within(const Value& ours, double reference, double band, const std::string& what) {
+  EXPECT_LE(std::abs(ours.mean - reference), band * std::abs(reference) + 3.0 * ours.se)
+      << what << ": ours " << ours.mean << " +- " << ours.se << ", paper " << reference;
+}
+
+void tight_point(double B, double C, std::int64_t steps) {
+  const auto s = run(B, C, steps);
+  SCOPED_TRACE(::testing::Message() << "B = " << B << ", C = " << C);
+  expect_within(get(s, "stress", "inertial", "xy"), paper(B, C, "tau21"), 0.05, "tau21*");
+  expect_within(get(s, "stress", "inertial", "xx"), paper(B, C, "tau11"), 0.05, "tau11*");
+  expect_within(get(s, "stress", "inertial", "yy"), paper(B, C, "tau22"), 0.05, "tau22*");
+  expect_within(get(s, "coordination_number"), paper(B, C, "c"), 0.07, "c");
+  // Energy balance (eq 17) within 5% in steady state.
+  const Value eb = get(s, "energy_balance_residual");
+  EXPECT_LE(std::abs(eb.mean), 0.05 + 3.0 * eb.se) << "energy balance " << eb.mean << " +- " << eb.se;
+}
+
+// Run lengths: the paper's (steps_k) for B = 0.0707; for B = 0.01 the
+// paper's 200k steps; this keeps the suite at about 20 s on one core.
+TEST(Babic1990, TightPointB00707C05) { tight_point(0.0707, 0.5, 100000); }
+TEST(Babic1990, TightPointB00707C07) { tight_point(0.0707, 0.7, 100000); }
+TEST(Babic1990, TightPointB001C05) { tight_point(0.01, 0.5, 200000); }
+
+TEST(Babic1990, BinaryCollisionRegimeAtSmallB) {
+  // At B = 0.001, C = 0.5 nearly all contacts are binary collisions, so
+  // c/(f t_c) = 1 (paper: 0.978). 400k steps (40% of the paper's run).
+  const auto s = run(0.001, 0.5, 400000);
+  const Value r = get(s, "c_over_f_tc");
+  EXPECT_NEAR(r.mean, 1.0, 0.05 + 3.0 * r.se);
+  const Value eb = get(s, "energy_balance_residual");
+  EXPECT_LE(std::abs(eb.mean), 0.05 + 3.0 * eb.se);
+}
+
+TEST(Babic1990, PhaseChangeInCoordinationNumber) {
+  // Babic section 4: c jumps between C = 0.825 and 0.85 at B = 0.01 (paper:
+  // 0.833 -> 1.927) but not at B = 0.0707 (2.57 -> 2.81).
+  const double jump_001 = get(run(0.01, 0.85, 200000), "coordination_number").mean /
+                          get(run(0.01, 0.825, 200000), "coordination_number").mean;
+  const double jump_00707 = get(run(0.0707, 0.85, 50000), "coordination_number").mean /
+                            get(run(0.0707, 0.825, 50000), "coordination_number").mean;
+  EXPECT_GT(jump_001, 1.5) << "no jump at B = 0.01";
+  EXPECT_LT(jump_00707, 1.25) << "a jump at B = 0.0707";
+}
+
+}  // namespace
+}  // namespace partflow
