@@ -11,6 +11,7 @@
 // Each state is built once per process and cached; the benchmark copies it.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -161,6 +162,52 @@ void BM_Step(benchmark::State& state) {
       static_cast<double>(state.iterations()) * static_cast<double>(touching(sim)), benchmark::Counter::kIsRate);
 }
 
+/// The steady state with its particles renumbered in spatial order (bins of one
+/// diameter, ordered by y, then z, then x), as a file start so that nothing
+/// is regrown: what the step costs if the code sorted particles (LAMMPS does,
+/// every 1000 steps by default). The contact histories start empty, so the
+/// state is sheared for 0.05 strain before timing. Compare with BM_Step.
+template <int Dim>
+void BM_StepSorted(benchmark::State& state) {
+  const auto& base = steady_state<Dim>(Model::linear, static_cast<int>(state.range(0)));
+  const auto& p = base.particles();
+  const std::size_t n = p.size();
+  std::vector<std::uint64_t> key(n);
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t k = 0;
+    const int axes[3] = {1, 2, 0};
+    for (int a : axes) {
+      if (a >= Dim) continue;
+      k = k * 4096 + static_cast<std::uint64_t>(p.position[i][a] / base.config().system.diameter);
+    }
+    key[i] = k;
+    order[i] = i;
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  ParticleData<Dim> q;
+  q.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::size_t i = order[s];
+    q.position[s] = p.position[i];
+    q.velocity[s] = p.velocity[i];
+    q.angular_velocity[s] = p.angular_velocity[i];
+    q.radius[s] = p.radius[i];
+    q.final_radius[s] = p.final_radius[i];
+    q.mass[s] = p.mass[i];
+    q.inertia[s] = p.inertia[i];
+  }
+  RunConfig cfg = base.config();
+  cfg.run.initial = InitialState::file;  // no growth: radii stay as they are
+  Simulation<Dim> sim(cfg, std::move(q), base.box());
+  const auto warm = static_cast<std::int64_t>(0.05 / (cfg.shear_rate * sim.derived().dt));
+  for (std::int64_t s = 0; s < warm; ++s) sim.step();
+  for (auto _ : state) sim.step();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(n));
+  state.counters["contacts"] = static_cast<double>(touching(sim));
+  state.counters["strain_timed"] = static_cast<double>(state.iterations()) * sim.derived().dt * cfg.shear_rate;
+}
+
 // Sizes: 3D 1000 and 8000 spheres, 2D 1000 and 8000 disks.
 BENCHMARK(BM_Contact<3, ContactLaw<LinearSpring>>)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Contact<3, ContactLaw<HertzSpring>>)->Arg(8000)->Unit(benchmark::kMicrosecond);
@@ -172,6 +219,8 @@ BENCHMARK(BM_Step<3, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMic
 BENCHMARK(BM_Step<3, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<2, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<2, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepSorted<3>)->Arg(8000)->Arg(27000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step<3, Model::linear>)->Name("BM_Step<3, Model::linear>/unsorted")->Arg(27000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

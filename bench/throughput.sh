@@ -16,13 +16,13 @@
 # with wall = summary.json wall_time_s (set-up + stepping + sampling inside the
 # binary). Contacts per step come from summary.json coordination_number * N/2
 # of the longer run; peak memory is /usr/bin/time -v's maximum RSS of the
-# longer run. Results: a table on stdout and bench-results/throughput.json.
+# longer run. Results: a table on stdout and build-bench/results/throughput.json.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 MODE=quick
 [ "${1:-}" = "--long" ] && MODE=long
 ensure_build
-OUT="${OUT:-$ROOT/bench-results}"
+OUT="${OUT:-$BUILD/results}"
 mkdir -p "$OUT"
 echo "machine: $(machine_line)"
 echo "partflow: $("$PARTFLOW" --version) ($BUILD, $(grep -m1 CMAKE_BUILD_TYPE: "$BUILD/CMakeCache.txt" | cut -d= -f2))"
@@ -94,19 +94,22 @@ def run(cfg, strain, s0, threads, tag):
     if p.returncode != 0:
         raise SystemExit(f"partflow failed ({tag}):\n{p.stdout}\n{p.stderr}")
     rss_kb = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1))
+    cpu = sum(float(x) for x in re.findall(r"(?:User|System) time \(seconds\): ([0-9.]+)", p.stderr))
     s = json.load(open(os.path.join(d, "summary.json")))
+    s["cpu_time_s"] = cpu
     return s, rss_kb
 
 rows = []
 for label, dim, n, cfg, s0, d1, d2, reps in cases:
     for th in (threads_big if n >= 8000 else [1]):
-        per_step, z, rss, builds = [], [], [], []
+        per_step, cpu_step, z, rss, builds = [], [], [], [], []
         for r in range(reps):
             tag = f"{dim}d-{n}-t{th}-r{r}"
             a, _ = run(cfg, s0 + d1, s0, th, tag + "-a")
             b, rss_kb = run(cfg, s0 + d2, s0, th, tag + "-b")
             dsteps = b["steps"] - a["steps"]
             per_step.append((b["wall_time_s"] - a["wall_time_s"]) / dsteps)
+            cpu_step.append((b["cpu_time_s"] - a["cpu_time_s"]) / dsteps)
             z.append(b["coordination_number"]["mean"])
             rss.append(rss_kb)
             builds.append(dsteps / max(1, b["neighbor_builds"] - a["neighbor_builds"]))
@@ -115,6 +118,8 @@ for label, dim, n, cfg, s0, d1, d2, reps in cases:
         row = dict(case=label, dim=dim, N=n, threads=th, reps=reps, strain_window=d2 - d1,
                    steps_window=dsteps, us_per_step=1e6 * statistics.mean(per_step),
                    us_per_step_sd=1e6 * (statistics.stdev(per_step) if reps > 1 else float("nan")),
+                   cpu_us_per_step=1e6 * statistics.mean(cpu_step),
+                   cpu_us_per_step_sd=1e6 * (statistics.stdev(cpu_step) if reps > 1 else float("nan")),
                    particle_steps_per_s=statistics.mean(ps),
                    particle_steps_per_s_sd=statistics.stdev(ps) if reps > 1 else float("nan"),
                    coordination=statistics.mean(z), contacts=contacts,
@@ -133,13 +138,16 @@ def pm(v, sd, fmt):
     return (fmt % v) + ("" if sd != sd else " ± " + (fmt % sd))
 
 print()
-print(f"mode {mode}; mean ± sample standard deviation over repetitions (reps column)")
-hdr = ("case", "N", "thr", "reps", "steps", "us/step", "particle-steps/s", "z", "contacts/s", "steps/build", "maxRSS MiB", "B/particle")
+print(f"mode {mode}; mean ± sample standard deviation over repetitions (reps column); us/step is wall time, "
+      "CPU us/step the process CPU time (user + system, all threads) per step")
+print("load average at the end: " + open("/proc/loadavg").read().split()[0] + " (other processes on the machine inflate wall times)")
+hdr = ("case", "N", "thr", "reps", "steps", "us/step", "CPU us/step", "particle-steps/s", "z", "contacts/s", "steps/build", "maxRSS MiB", "B/particle")
 print("| " + " | ".join(hdr) + " |")
 print("|" + "---|" * len(hdr))
 for r in rows:
     print(f"| {r['case']} | {r['N']} | {r['threads']} | {r['reps']} | {r['steps_window']} | "
           f"{pm(r['us_per_step'], r['us_per_step_sd'], '%.1f')} | "
+          f"{pm(r['cpu_us_per_step'], r['cpu_us_per_step_sd'], '%.1f')} | "
           f"{pm(r['particle_steps_per_s'] / 1e6, r['particle_steps_per_s_sd'] / 1e6, '%.2f')} M | "
           f"{r['coordination']:.2f} | {r['contacts_per_s'] / 1e6:.2f} M | {r['steps_per_build']:.0f} | "
           f"{r['max_rss_mib']:.1f} | {r['rss_bytes_per_particle']:.0f} |")

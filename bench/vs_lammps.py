@@ -50,19 +50,23 @@ def run_partflow(n, strain, s0, threads, tag):
     open(path, "w").write(partflow_cfg(n).replace(
         "fluctuation = 0.5\n", f"fluctuation = 0.5\nstrain = {strain}\nwarmup_strain = {s0}\nseed = {seed}\n"))
     d = os.path.join(TMP, tag)
-    p = subprocess.run([PARTFLOW, "run", path, "--out", d, "--force", "--quiet", "--threads", str(threads)],
-                       capture_output=True, text=True)
+    p = subprocess.run(["/usr/bin/time", "-f", "CPUTIME %U %S", PARTFLOW, "run", path, "--out", d, "--force",
+                        "--quiet", "--threads", str(threads)], capture_output=True, text=True)
     if p.returncode:
         raise SystemExit(f"partflow failed ({tag}): {p.stderr}")
-    return json.load(open(os.path.join(d, "summary.json")))
+    s = json.load(open(os.path.join(d, "summary.json")))
+    u, sy = re.findall(r"CPUTIME ([0-9.]+) ([0-9.]+)", p.stderr)[-1]
+    s["cpu_time_s"] = float(u) + float(sy)
+    return s
 
 def partflow_case(n, threads, tag):
     s0, d1, d2, _ = windows(n)
     a = run_partflow(n, s0 + d1, s0, threads, tag + "-a")
     b = run_partflow(n, s0 + d2, s0, threads, tag + "-b")
     per_step = (b["wall_time_s"] - a["wall_time_s"]) / (b["steps"] - a["steps"])
+    cpu_per_step = (b["cpu_time_s"] - a["cpu_time_s"]) / (b["steps"] - a["steps"])
     st = b["stress"]["inertial"]
-    return dict(per_step=per_step, steps=b["steps"] - a["steps"], derived=b["derived"], box=b["box"],
+    return dict(per_step=per_step, cpu_per_step=cpu_per_step, steps=b["steps"] - a["steps"], derived=b["derived"], box=b["box"],
                 coordination=b["coordination_number"]["mean"],
                 stress={c: (st[c]["mean"], st[c]["stderr"]) for c in ("xx", "yy", "zz", "xy")})
 
@@ -185,6 +189,9 @@ def run_lammps(style, n, derived, L, ranks, tag):
     loops = [(float(t), int(s)) for t, s in re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", meas)]
     t = sum(x for x, _ in loops)
     steps = sum(s for _, s in loops)
+    # CPU time of rank 0: LAMMPS prints "x% CPU use" (CPU time / wall time) after each loop.
+    cpu_pct = [float(c) for c in re.findall(r"([0-9.]+)% CPU use", meas)]
+    cpu = sum(x * c / 100.0 for (x, _), c in zip(loops, cpu_pct)) if len(cpu_pct) == len(loops) else float("nan")
     rows = [list(map(float, l.split()[1:])) for l in open(os.path.join(d, "stress.dat")) if not l.startswith("#")]
     # LAMMPS pressure tensor P (compression positive); partflow reports xx = P_xx, yy = P_yy, zz = P_zz and
     # xy = -P_xy (shear resistance, positive). Units: rho = d = gammadot = 1, so the inertial scaling is 1.
@@ -192,7 +199,7 @@ def run_lammps(style, n, derived, L, ranks, tag):
              "xy": [-r[3] for r in rows]}
     stress = {c: block_mean(v) for c, v in comps.items()}
     builds = re.findall(r"Neighbor list builds = (\d+)", meas)
-    return dict(per_step=t / steps, steps=steps, stress=stress,
+    return dict(per_step=t / steps, cpu_per_step=cpu / steps, steps=steps, stress=stress,
                 steps_per_build=steps / max(1, sum(int(b) for b in builds)))
 
 def block_mean(v, blocks=10):
@@ -234,21 +241,27 @@ for n in SIZES:
 
     print(f"\nN = {n}: steady phase after strain {s0}; timed {d2 - d1} (partflow) / {d2} (LAMMPS) "
           f"strain; stresses averaged over {d2} strain; {reps} repetitions (mean ± sd)")
-    print("| code | ranks/threads | us/step | particle-steps/s | partflow speed-up | tau_xy | tau_yy | tau_xx | tau_zz |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| code | ranks/threads | wall us/step | particle-steps/s (wall) | partflow speed-up (wall) | "
+          "CPU us/step | partflow speed-up (CPU) | tau_xy | tau_yy | tau_xx | tau_zz |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for (code, par) in configs:
         v = runs[(code, par)]
         ps = [n / x["per_step"] for x in v]
         pf = runs[("partflow", par)]
         # speed-up per repetition (same repetition, adjacent in time), then mean ± sd
-        ratio = [n / a["per_step"] / (n / b["per_step"]) for a, b in zip(pf, v)] if code != "partflow" else None
+        ratio = [b["per_step"] / a["per_step"] for a, b in zip(pf, v)] if code != "partflow" else None
+        cratio = [b["cpu_per_step"] / a["cpu_per_step"] for a, b in zip(pf, v)] if code != "partflow" else None
         def st(c):
             return (statistics.mean(x["stress"][c][0] for x in v),
                     math.sqrt(statistics.mean(x["stress"][c][1] ** 2 for x in v) / len(v)))
         cells = [fmt(st(c)) for c in ("xy", "yy", "xx", "zz")]
         print(f"| {code} | {par} | {fmt(mstd([1e6 * x['per_step'] for x in v]), '%.1f')} | "
               f"{fmt(mstd([p / 1e6 for p in ps]), '%.3f')} M | "
-              f"{fmt(mstd(ratio), '%.2f') + 'x' if ratio else '-'} | " + " | ".join(cells) + " |")
-    print("(stress ± : standard error of the mean over the repetitions, from each run's block standard error)")
+              f"{fmt(mstd(ratio), '%.2f') + 'x' if ratio else '-'} | "
+              f"{fmt(mstd([1e6 * x['cpu_per_step'] for x in v]), '%.1f')} | "
+              f"{fmt(mstd(cratio), '%.2f') + 'x' if cratio else '-'} | " + " | ".join(cells) + " |")
+    print("(time ± : sample sd over repetitions; speed-up = LAMMPS time / partflow time of the same repetition; CPU "
+          "columns use process CPU time, robust against other load on the machine, meaningful for 1 thread/rank; "
+          "stress ± : standard error of the mean, from each run's block standard error, in rho d^2 gammadot^2)")
 json.dump(results, open(os.path.join(OUT, "vs_lammps.json"), "w"), indent=1)
 subprocess.run(["rm", "-rf", TMP])

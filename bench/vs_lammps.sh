@@ -19,7 +19,7 @@
 # large, flipped by hand between runs of 0.2 strain (change_box xy delta -Lx when the tilt
 # would exceed Lx/2 + 0.1 Ly), comm_modify vel yes.
 # The repetitions alternate the order of the three codes. Results on stdout and in
-# bench-results/vs_lammps.json.
+# build-bench/results/vs_lammps.json.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 PARALLEL=0; MODE=quick
@@ -33,7 +33,7 @@ done
 ensure_build
 apt_need lammps openmpi-bin
 LMP=$(command -v lmp || command -v lmp_serial || command -v lmp_mpi)
-OUT="${OUT:-$ROOT/bench-results}"
+OUT="${OUT:-$BUILD/results}"
 mkdir -p "$OUT"
 echo "machine: $(machine_line)"
 echo "partflow: $("$PARTFLOW" --version) ($BUILD)"
