@@ -13,6 +13,8 @@ option(PARTFLOW_TESTS "Build the tests" ON)
 option(PARTFLOW_BENCH "Build the micro-benchmarks (Google Benchmark)" OFF)
 
 find_package(OpenMP REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus QUIET)
@@ -29,10 +31,11 @@ add_library(partflow_core
   src/partflow/sim/simulation.cpp
   src/partflow/sim/initial_state.cpp
   src/partflow/sim/run_case.cpp
+  src/partflow/measure/spectrum.cpp
   src/partflow/studies/reference_table.cpp
   src/partflow/studies/babic1990.cpp)
 target_include_directories(partflow_core PUBLIC src ${CMAKE_BINARY_DIR}/generated ${TOMLPP_INCLUDE} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(partflow_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES})
+target_link_libraries(partflow_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} PkgConfig::FFTW3)
 target_compile_options(partflow_core PUBLIC -Wall -Wextra)
 # toml++ is used header-only so that no shared-library version pinning is needed.
 target_compile_definitions(partflow_core PUBLIC TOML_HEADER_ONLY=1)

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   g++ cmake make
-  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libhdf5-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libhdf5-dev libfftw3-dev pkg-config
   libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-h5py python3-matplotlib
 )

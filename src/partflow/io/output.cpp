@@ -44,7 +44,8 @@ std::pair<double, double> ratio(const MeanEstimate& a, const MeanEstimate& b) {
 
 std::string version_string() { return build_info::version; }
 
-nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, const TimeSeries& ts, const RunInfo& info) {
+nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, const TimeSeries& ts, const RunInfo& info,
+                            const Spectrum& spectrum) {
   nlohmann::json s;
   s["partflow_version"] = version_string();
   s["complete"] = info.complete;
@@ -122,6 +123,14 @@ nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, cons
   const auto [cf, cfe] = ratio(cn, f);
   const double tc_star = d.binary_collision_time * c.shear_rate;
   put(s, "c_over_f_tc", value_json(cf / tc_star, cfe / tc_star, std::min(cn.blocks, f.blocks)));
+  // Babic fig 22: dominant angular frequency of tau_xy, in units of gammadot.
+  if (!spectrum.empty())
+    s["spectrum"]["stress_xy"] = {{"dominant_frequency_periodogram", spectrum.dominant_periodogram},
+                                  {"dominant_frequency_smoothed", spectrum.dominant_smoothed},
+                                  {"lag_window_samples", spectrum.lag_window},
+                                  {"frequency_resolution", spectrum.angular_frequency.size() > 1
+                                                               ? spectrum.angular_frequency[1]
+                                                               : 0.0}};
   return s;
 }
 
@@ -138,20 +147,22 @@ void write_file_atomic(const std::string& dir, const std::string& name, const st
   std::filesystem::rename(tmp, final_path);
 }
 
-void write_timeseries_h5(const std::string& path, const TimeSeries& ts) {
+void write_timeseries_h5(const std::string& path, const TimeSeries& ts, const Spectrum& spectrum) {
   const std::string tmp = path + ".tmp";
   const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0) throw std::runtime_error("cannot create " + tmp);
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
   const hsize_t n = ts.samples();
-  const hid_t space = H5Screate_simple(1, &n, nullptr);
-  auto write = [&](const std::string& name, const double* data) {
+  auto write_n = [&](const std::string& name, const double* data, hsize_t count) {
+    const hid_t space = H5Screate_simple(1, &count, nullptr);
     const hid_t ds = H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
     if (ds < 0 || H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
       throw std::runtime_error("cannot write dataset " + name + " in " + tmp);
     H5Dclose(ds);
+    H5Sclose(space);
   };
+  auto write = [&](const std::string& name, const double* data) { write_n(name, data, n); };
   std::vector<double> steps(ts.step.begin(), ts.step.end());
   write("/timeseries/step", steps.data());
   for (std::size_t c = 0; c < ts.names.size(); ++c) {
@@ -163,12 +174,17 @@ void write_timeseries_h5(const std::string& path, const TimeSeries& ts) {
     for (std::size_t k = 0; k < col.size(); ++k) cum[k] = (sum += col[k]) / static_cast<double>(k + 1);
     write("/cumulative/" + ts.names[c], cum.data());
   }
+  if (!spectrum.empty()) {
+    const hsize_t m = spectrum.angular_frequency.size();
+    write_n("/spectrum/stress_xy/angular_frequency", spectrum.angular_frequency.data(), m);
+    write_n("/spectrum/stress_xy/periodogram", spectrum.periodogram.data(), m);
+    write_n("/spectrum/stress_xy/smoothed", spectrum.smoothed.data(), m);
+  }
   const hid_t attr_space = H5Screate(H5S_SCALAR);
   const hid_t attr = H5Acreate2(file, "first_averaged_sample", H5T_STD_I64LE, attr_space, H5P_DEFAULT, H5P_DEFAULT);
   H5Awrite(attr, H5T_NATIVE_INT64, &ts.first_averaged_sample);
   H5Aclose(attr);
   H5Sclose(attr_space);
-  H5Sclose(space);
   H5Pclose(lcpl);
   H5Fflush(file, H5F_SCOPE_GLOBAL);
   H5Fclose(file);
@@ -176,9 +192,9 @@ void write_timeseries_h5(const std::string& path, const TimeSeries& ts) {
 }
 
 void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohmann::json& summary,
-                       const TimeSeries& ts) {
+                       const TimeSeries& ts, const Spectrum& spectrum) {
   write_file_atomic(dir, "config.toml", c.resolved_toml);
-  write_timeseries_h5((std::filesystem::path(dir) / "timeseries.h5").string(), ts);
+  write_timeseries_h5((std::filesystem::path(dir) / "timeseries.h5").string(), ts, spectrum);
   // summary.csv: one row, the averaged quantities with dotted names.
   std::ostringstream header, row;
   header.precision(17);

@@ -11,6 +11,7 @@
 
 #include "partflow/contact/contact_parameters.hpp"
 #include "partflow/io/config.hpp"
+#include "partflow/measure/spectrum.hpp"
 #include "partflow/measure/time_series.hpp"
 
 namespace partflow {
@@ -29,18 +30,19 @@ struct RunInfo {
 /// ratio, elastic stress scaling, energy balance, contact-time ratio), the
 /// resolved config and the derived parameters.
 nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, const TimeSeries& ts,
-                            const RunInfo& info);
+                            const RunInfo& info, const Spectrum& shear_stress_spectrum);
 
 /// Write text to dir/name atomically (temporary file, flush, rename).
 void write_file_atomic(const std::string& dir, const std::string& name, const std::string& text);
 
 /// Write summary.json, summary.csv, config.toml and timeseries.h5 into dir.
 void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohmann::json& summary,
-                       const TimeSeries& ts);
+                       const TimeSeries& ts, const Spectrum& shear_stress_spectrum);
 
-/// Write the time series, and the cumulative averages of Babic eq 16, as
-/// HDF5 datasets /timeseries/<name> and /cumulative/<name>.
-void write_timeseries_h5(const std::string& path, const TimeSeries& ts);
+/// Write the time series, the cumulative averages of Babic eq 16 and the
+/// tau_xy spectrum as HDF5 datasets /timeseries/<name>, /cumulative/<name>,
+/// /spectrum/stress_xy/<name>.
+void write_timeseries_h5(const std::string& path, const TimeSeries& ts, const Spectrum& shear_stress_spectrum);
 
 std::string version_string();
 

@@ -10,6 +10,7 @@
 #include "partflow/io/output.hpp"
 #include "partflow/io/snapshot.hpp"
 #include "partflow/measure/distributions.hpp"
+#include "partflow/measure/spectrum.hpp"
 #include "partflow/sim/simulation.hpp"
 
 namespace partflow {
@@ -65,9 +66,16 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
   info.particles = sim.particles().size();
   for (int a = 0; a < Dim; ++a) info.box.push_back(sim.box().length(a));
   info.neighbor_builds = static_cast<std::size_t>(sim.neighbors().builds);
-  r.summary = make_summary(c, d, r.series, info);
+  // Spectrum of tau_xy over the averaging window (Babic section 5, fig 22),
+  // on the regular sampling grid (the final sample may be off it).
+  std::vector<double> shear_stress;
+  const auto* xy = r.series.column("stress.inertial.xy");
+  for (std::size_t k = static_cast<std::size_t>(r.series.first_averaged_sample); k < r.series.samples(); ++k)
+    if (r.series.step[k] % d.sample_every == 0) shear_stress.push_back((*xy)[k]);
+  const Spectrum spectrum = power_spectrum(shear_stress, static_cast<double>(d.sample_every) * d.dt * c.shear_rate);
+  r.summary = make_summary(c, d, r.series, info, spectrum);
   r.summary["distributions"] = distributions.to_json(sim.box(), d.dt, d.binary_collision_time);
-  if (dir) write_run_outputs(*dir, c, r.summary, r.series);
+  if (dir) write_run_outputs(*dir, c, r.summary, r.series, spectrum);
   return r;
 }
 
