@@ -17,6 +17,7 @@ template <int Dim>
 struct ContactGeometry {
   Vec<Dim> normal;             // unit vector from i to j (Babic eq 1, k)
   double overlap;              // delta = R_i + R_j - |x_j - x_i| > 0
+  double onset_overlap;        // delta at the first step of this contact
   double effective_mass;       // m_i m_j / (m_i + m_j)
   double contact_diameter;     // 4 R_i R_j / (R_i + R_j): d of f(delta/d), = d for equal sizes
   Vec<Dim> relative_velocity;  // of j's contact point relative to i's

@@ -31,20 +31,31 @@ inline double damping_ratio_from_restitution(double restitution) {
   return -l / std::sqrt(pi * pi + l * l);
 }
 
+/// How the normal spring force is formed (Babic et al. 1990 eq 4 variants).
+enum class NormalSpring {
+  overlap,      // f k delta: the spring is at rest when the surfaces touch
+  incremental,  // Babic eq 4, F_n accumulated from K_n ndot dt from the first step of contact:
+                // k (delta - delta_onset), with delta_onset the overlap first detected
+};
+
 template <NormalLaw Normal>
 struct ContactLaw {
   Normal normal;
   ViscousDashpot damping;
   SpringSlider tangential;
+  NormalSpring spring_form = NormalSpring::overlap;
+  bool tensile_normal_force = true;  // false: F_n = max(F_n, 0), no dashpot pull at separation
 
   template <int Dim>
   ContactForce<Dim> evaluate(const ContactGeometry<Dim>& g, double dt, Vec<Dim>& spring) const {
     ContactForce<Dim> out{};
     const double f = normal.factor(g.overlap, g.contact_diameter);
     const double k = normal.stiffness;
-    const double spring_force = f * k * g.overlap;
+    const double compression = spring_form == NormalSpring::overlap ? g.overlap : g.overlap - g.onset_overlap;
+    const double spring_force = f * k * compression;
     const double cn = f * damping.coefficient(g.effective_mass, k);
-    const double fn = spring_force - cn * g.normal_velocity;
+    double fn = spring_force - cn * g.normal_velocity;
+    if (!tensile_normal_force && fn < 0.0) fn = 0.0;
     out.normal_spring_force = spring_force;
     out.normal_force = fn;
     out.normal_damping_power = cn * g.normal_velocity * g.normal_velocity;

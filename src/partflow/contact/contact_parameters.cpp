@@ -50,12 +50,15 @@ AnyContactLaw make_contact_law(const RunConfig& c, const DerivedParameters& d) {
   const ViscousDashpot dashpot{d.damping_ratio};
   const SpringSlider slider{d.tangential_stiffness, c.contact.tangential_damping_ratio, c.contact.friction,
                             c.contact.friction_limit};
+  const NormalSpring form = c.contact.incremental_normal_spring ? NormalSpring::incremental : NormalSpring::overlap;
+  const bool tensile = c.contact.tensile_normal_force;
   switch (c.contact.model) {
-    case NormalModel::hertz: return ContactLaw<HertzSpring>{{d.stiffness}, dashpot, slider};
-    case NormalModel::power: return ContactLaw<PowerSpring>{{d.stiffness, *c.contact.exponent}, dashpot, slider};
+    case NormalModel::hertz: return ContactLaw<HertzSpring>{{d.stiffness}, dashpot, slider, form, tensile};
+    case NormalModel::power:
+      return ContactLaw<PowerSpring>{{d.stiffness, *c.contact.exponent}, dashpot, slider, form, tensile};
     case NormalModel::linear: break;
   }
-  return ContactLaw<LinearSpring>{{d.stiffness}, dashpot, slider};
+  return ContactLaw<LinearSpring>{{d.stiffness}, dashpot, slider, form, tensile};
 }
 
 }  // namespace partflow

@@ -17,7 +17,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"system", {"dimension", "particles", "solid_fraction", "diameter", "density", "aspect", "box", "polydispersity"}},
       {"contact",
        {"model", "k_star", "B", "stiffness", "restitution", "friction", "tangential_stiffness_ratio",
-        "tangential_damping_ratio", "friction_limit", "exponent"}},
+        "tangential_damping_ratio", "friction_limit", "exponent", "normal_spring", "tensile_normal_force"}},
       {"shear", {"rate"}},
       {"run",
        {"strain", "steps", "warmup_strain", "dt_fraction", "seed", "initial", "fluctuation", "grow_strain",
@@ -320,6 +320,12 @@ RunConfig load_config(const std::string& toml_text, const std::string& source,
   if (auto f = r.choice<FrictionLimit>("contact", "friction_limit",
                                        {{"elastic", FrictionLimit::elastic}, {"total", FrictionLimit::total}}))
     c.contact.friction_limit = *f;
+  if (auto f = r.choice<bool>("contact", "normal_spring", {{"overlap", false}, {"incremental", true}}))
+    c.contact.incremental_normal_spring = *f;
+  if (const auto* n = r.find("contact", "tensile_normal_force")) {
+    if (!n->is_boolean()) r.fail("contact.tensile_normal_force", "value " + node_text(*n) + " is not true or false");
+    c.contact.tensile_normal_force = *n->value<bool>();
+  }
   if (auto n = r.number("contact", "exponent")) {
     if (c.contact.model != NormalModel::power)
       r.fail("contact.exponent", "is only used with model = \"power\" (model is \"" +
@@ -461,7 +467,9 @@ RunConfig load_config(const std::string& toml_text, const std::string& source,
                   {"friction", c.contact.friction},
                   {"tangential_stiffness_ratio", c.contact.tangential_stiffness_ratio},
                   {"tangential_damping_ratio", c.contact.tangential_damping_ratio},
-                  {"friction_limit", to_string(c.contact.friction_limit)}};
+                  {"friction_limit", to_string(c.contact.friction_limit)},
+                  {"normal_spring", c.contact.incremental_normal_spring ? "incremental" : "overlap"},
+                  {"tensile_normal_force", c.contact.tensile_normal_force}};
   const char* spec_name = c.contact.stiffness_spec == StiffnessSpec::k_star ? "k_star"
                           : c.contact.stiffness_spec == StiffnessSpec::B    ? "B"
                                                                             : "stiffness";

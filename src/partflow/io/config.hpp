@@ -46,6 +46,8 @@ struct ContactConfig {
   double tangential_damping_ratio = 0.0;
   FrictionLimit friction_limit = FrictionLimit::elastic;
   std::optional<double> exponent;
+  bool incremental_normal_spring = false;  // normal_spring = "incremental" (Babic eq 4)
+  bool tensile_normal_force = true;
 };
 
 struct RunSection {

@@ -22,6 +22,7 @@ template <int Dim>
 struct ContactHistory {
   Vec<Dim> tangential_spring{};  // accumulated tangential displacement (Babic eq 5 / K_s)
   std::int64_t contact_start = 0;  // step at which the current contact began
+  double onset_overlap = 0.0;      // overlap at the first step of contact (incremental normal spring)
   bool in_contact = false;
 };
 

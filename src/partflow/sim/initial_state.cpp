@@ -120,13 +120,22 @@ void hexagonal(const RunConfig& c, ParticleData<2>& p, LeesEdwardsBox<2>& box, s
   for (double d : dia) solid += particle_volume<2>(d);
   const double area = solid / *c.system.solid_fraction;
   const double a = std::sqrt(area / (static_cast<double>(nx * ny) * std::sqrt(3.0) / 2.0));
-  box = LeesEdwardsBox<2>({{nx * a, ny * a * std::sqrt(3.0) / 2.0}}, c.shear_rate);
+  // Without system.aspect the cell is the lattice's own (5 x 6 rows for 30
+  // disks: L_x/L_y = 0.962). With it, the cell has exactly that aspect and
+  // the lattice is stretched affinely to fill it (a variant for the
+  // validation study: Babic does not give the cell's shape).
+  double sx = nx * a, sy = ny * a * std::sqrt(3.0) / 2.0;
+  if (c.system.aspect) {
+    sx = std::sqrt(area * want);
+    sy = area / sx;
+  }
+  box = LeesEdwardsBox<2>({{sx, sy}}, c.shear_rate);
   p.resize(n);
   for (std::size_t row = 0; row < ny; ++row)
     for (std::size_t col = 0; col < nx; ++col) {
       const std::size_t i = row * nx + col;
-      p.position[i] = {{(static_cast<double>(col) + 0.25 + 0.5 * static_cast<double>(row % 2)) * a,
-                        (static_cast<double>(row) + 0.5) * a * std::sqrt(3.0) / 2.0}};
+      p.position[i] = {{(static_cast<double>(col) + 0.25 + 0.5 * static_cast<double>(row % 2)) * sx / nx,
+                        (static_cast<double>(row) + 0.5) * sy / ny}};
       p.set_particle(i, dia[i], c.system.density);
     }
   set_velocities(c, p, box, rng);

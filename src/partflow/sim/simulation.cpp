@@ -1,5 +1,7 @@
 #include "partflow/sim/simulation.hpp"
 
+#include "partflow/core/parallel.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -63,8 +65,7 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
   const std::size_t n = p.size();
   const double g = box_.shear_rate();
   const double half_ly = 0.5 * box_.length(1);
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, min_parallel_particles, [&](std::size_t i) {
     const double inv_m = 1.0 / p.mass[i];
     p.velocity[i] += (0.5 * dt * inv_m) * p.force[i];
     p.angular_velocity[i] += (0.5 * dt / p.inertia[i]) * p.torque[i];
@@ -72,7 +73,7 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
     p.position[i] += drift;
     drift[0] -= dt * g * (p.position[i][1] - 0.5 * drift[1] - half_ly);
     p.nonaffine_displacement[i] += drift;
-  }
+  });
   box_.advance(dt);
   time_ += dt;
   ++step_;
@@ -81,11 +82,10 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
   rebuild_if_needed();
   std::visit([&](const auto& law) { compute_forces(law, sample != nullptr); }, law_);
   gather_forces();
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, min_parallel_particles, [&](std::size_t i) {
     p.velocity[i] += (0.5 * dt / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (0.5 * dt / p.inertia[i]) * p.torque[i];
-  }
+  });
   if (sample) {
     *sample = InstantSample<Dim>{};
     sample->time = time_;
@@ -111,12 +111,11 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
   auto& nl = neighbors_;
   const double dt = derived_.dt;
   const std::int64_t now = step_;
-  std::int64_t ended = 0, duration = 0;
-  std::int64_t* histogram = events_.duration_histogram.data();
-  double max_overlap = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : ended, duration, histogram[:duration_bins]) \
-    reduction(max : max_overlap) if (npairs > 8192)
-  for (std::size_t k = 0; k < npairs; ++k) {
+  struct Tally {
+    ContactEvents events;
+    double max_overlap = 0.0;
+  };
+  const auto pair_force = [&](std::size_t k, Tally& tally) {
     const std::uint32_t i = nl.first[k], j = nl.partner[k];
     auto& h = nl.history[k];
     auto& out = pair_forces_[k];
@@ -127,24 +126,27 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
     const double rsum = p.radius[i] + p.radius[j];
     if (dist2 >= rsum * rsum) {
       if (h.in_contact) {
-        ++ended;
+        ++tally.events.ended;
         const std::int64_t lasted = now - h.contact_start;
-        duration += lasted;
-        ++histogram[std::min<int>(duration_bins - 1, std::bit_width(static_cast<std::uint64_t>(lasted)))];
+        tally.events.duration_steps += lasted;
+        ++tally.events.duration_histogram[std::min<int>(duration_bins - 1,
+                                                        std::bit_width(static_cast<std::uint64_t>(lasted)))];
         h = ContactHistory<Dim>{};
       }
       out = PairForce<Dim>{};
       if (sample) pair_samples_[k].touching = false;
-      continue;
+      return;
     }
     if (!h.in_contact) {
       h.in_contact = true;
       h.contact_start = now;
+      h.onset_overlap = rsum - std::sqrt(dist2);
     }
     const double dist = std::sqrt(dist2);
     ContactGeometry<Dim> g;
     g.normal = (1.0 / dist) * r;
     g.overlap = rsum - dist;
+    g.onset_overlap = h.onset_overlap;
     g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
     g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
     // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
@@ -158,12 +160,19 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
     out.on_partner = cf.force;
     out.torque_first = torque_of(p.radius[i] * g.normal, -cf.force);
     out.torque_partner = torque_of(-p.radius[j] * g.normal, cf.force);
-    max_overlap = std::max(max_overlap, g.overlap / g.contact_diameter);
+    tally.max_overlap = std::max(tally.max_overlap, g.overlap / g.contact_diameter);
     if (sample) pair_samples_[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
-  }
-  events_.ended += ended;
-  events_.duration_steps += duration;
-  max_relative_overlap_ = max_overlap;
+  };
+  const Tally tally = parallel_reduce<Tally>(npairs, min_parallel_pairs, pair_force, [](Tally& total, const Tally& part) {
+    total.events.ended += part.events.ended;
+    total.events.duration_steps += part.events.duration_steps;
+    for (int b = 0; b < duration_bins; ++b) total.events.duration_histogram[b] += part.events.duration_histogram[b];
+    total.max_overlap = std::max(total.max_overlap, part.max_overlap);
+  });
+  events_.ended += tally.events.ended;
+  events_.duration_steps += tally.events.duration_steps;
+  for (int b = 0; b < duration_bins; ++b) events_.duration_histogram[b] += tally.events.duration_histogram[b];
+  max_relative_overlap_ = tally.max_overlap;
 }
 
 template <int Dim>
@@ -171,8 +180,7 @@ void Simulation<Dim>::gather_forces() {
   auto& p = particles_;
   const auto& nl = neighbors_;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n > 2048)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, min_parallel_particles, [&](std::size_t i) {
     Vec<Dim> f{};
     Spin<Dim> t{};
     for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
@@ -186,7 +194,7 @@ void Simulation<Dim>::gather_forces() {
     }
     p.force[i] = f;
     p.torque[i] = t;
-  }
+  });
 }
 
 template <int Dim>

@@ -54,6 +54,10 @@ struct ContactRecord {
   Vec<Dim> force;   // on partner; -force on first
 };
 
+/// Loops shorter than these run serially (ARCHITECTURE.md: small systems).
+inline constexpr std::size_t min_parallel_particles = 2048;
+inline constexpr std::size_t min_parallel_pairs = 8192;
+
 template <int Dim>
 class Simulation {
  public:
