@@ -26,7 +26,12 @@ ensure_build() {
   if [ ! -f "$BUILD/CMakeCache.txt" ]; then
     cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DPARTFLOW_BENCH=ON -DPARTFLOW_TESTS=OFF >/dev/null
   fi
-  cmake --build "$BUILD" -j "$(nproc)" --target partflow partflow_micro_bench partflow_stream >/dev/null
+  if ! cmake --build "$BUILD" -j "$(nproc)" --target partflow partflow_micro_bench partflow_stream \
+      >"$BUILD/bench-build.log" 2>&1; then
+    tail -40 "$BUILD/bench-build.log" >&2
+    echo "bench: build failed (full log: $BUILD/bench-build.log)" >&2
+    return 1
+  fi
 }
 
 # machine_line: one line describing the CPU.
