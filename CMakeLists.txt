@@ -26,6 +26,7 @@ configure_file(src/partflow/version.hpp.in ${CMAKE_BINARY_DIR}/generated/partflo
 add_library(partflow_core
   src/partflow/io/config.cpp
   src/partflow/io/output.cpp
+  src/partflow/io/checkpoint.cpp
   src/partflow/io/snapshot.cpp
   src/partflow/contact/contact_parameters.cpp
   src/partflow/sim/simulation.cpp

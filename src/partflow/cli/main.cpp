@@ -1,5 +1,7 @@
 // partflow command line: `partflow run`, `partflow --version`.
 #include <cmath>
+#include <csignal>
+#include <fstream>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -31,24 +33,65 @@ double stderr_of(const nlohmann::json& s, const char* a, const char* b, const ch
   return v.is_null() || v["stderr"].is_null() ? NAN : v["stderr"].get<double>();
 }
 
-int run_command(const std::string& config_path, const std::string& out_dir, const std::vector<std::string>& sets,
-                bool force, bool quiet, int threads) {
+/// SIGINT/SIGTERM: finish the step, checkpoint, write a partial summary, exit.
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void on_signal(int) { interrupted = 1; }
+
+constexpr int exit_stopped = 3;  // stopped before the end; `partflow run --resume DIR` continues
+
+struct RunOptions {
+  std::string config_path, out_dir = "partflow-run", resume_dir;
+  std::vector<std::string> sets;
+  bool force = false, quiet = false;
+  int threads = 0;
+  std::int64_t stop_at_step = 0;
+};
+
+int run_command(RunOptions o) {
+  namespace fs = std::filesystem;
+  const bool resume = !o.resume_dir.empty();
+  if (resume) o.out_dir = o.resume_dir;
   partflow::RunConfig cfg;
   try {
-    cfg = config_path.empty() ? partflow::load_config(partflow::default_config_toml(), "<built-in default>", sets)
-                              : partflow::load_config_file(config_path, sets);
+    if (resume) {
+      if (!o.config_path.empty() || !o.sets.empty())
+        throw partflow::ConfigError("--resume " + o.out_dir + ": continues with the configuration stored in the "
+                                    "checkpoint; give no CONFIG or --set with it");
+      if (!fs::exists(partflow::checkpoint_path(o.out_dir)))
+        throw partflow::ConfigError("--resume " + o.out_dir + ": no checkpoint.bin there (was the run started with this "
+                                    "--out?)");
+      std::ifstream in(fs::path(o.out_dir) / "summary.json");
+      if (in && nlohmann::json::parse(in, nullptr, false).value("complete", false))
+        throw partflow::ConfigError("--resume " + o.out_dir + ": the run there is already complete (summary.json)");
+      cfg = partflow::load_config(partflow::checkpoint_config(o.out_dir), partflow::checkpoint_path(o.out_dir), {});
+    } else {
+      cfg = o.config_path.empty()
+                ? partflow::load_config(partflow::default_config_toml(), "<built-in default>", o.sets)
+                : partflow::load_config_file(o.config_path, o.sets);
+    }
   } catch (const partflow::ConfigError& e) {
     std::cerr << "partflow: error: " << e.what() << "\n";
     return exit_bad_input;
-  }
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(fs::path(out_dir) / "summary.json") && !force) {
-    std::cerr << "partflow: error: --out " << out_dir
-              << ": the directory already holds a finished run (summary.json); choose another --out or pass --force "
-                 "to overwrite it\n";
+  } catch (const std::exception& e) {
+    std::cerr << "partflow: error: --resume " << o.out_dir << ": " << e.what() << "\n";
     return exit_bad_input;
   }
+  const std::string& out_dir = o.out_dir;
+  std::error_code ec;
+  if (!resume && !o.force) {
+    if (fs::exists(fs::path(out_dir) / "summary.json") || fs::exists(partflow::checkpoint_path(out_dir))) {
+      std::cerr << "partflow: error: --out " << out_dir
+                << ": the directory already holds a run (summary.json or checkpoint.bin); choose another --out, pass "
+                   "--resume "
+                << out_dir << " to continue an unfinished one, or --force to overwrite it\n";
+      return exit_bad_input;
+    }
+  }
+  const bool force = o.force, quiet = o.quiet;
+  const int threads = o.threads;
+  const std::string& config_path = o.config_path;
+  const auto& sets = o.sets;
+  (void)force;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) {
     std::cerr << "partflow: error: --out " << out_dir << ": cannot create the output directory (" << ec.message()
@@ -72,7 +115,14 @@ int run_command(const std::string& config_path, const std::string& out_dir, cons
       return partflow::derive_parameters(cfg, m).dt * cfg.shear_rate;
     }();
     partflow::Progress progress(dt_strain, cfg.output.progress_interval * 5.0, quiet);
-    result = partflow::run_case(cfg, out_dir, [&](std::int64_t done, std::int64_t total) { progress(done, total); });
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    partflow::RunControl control;
+    control.resume = resume;
+    control.stop_at_step = o.stop_at_step;
+    control.interrupted = &interrupted;
+    result = partflow::run_case(
+        cfg, out_dir, [&](std::int64_t done, std::int64_t total) { progress(done, total); }, control);
   } catch (const partflow::ConfigError& e) {
     std::cerr << "partflow: error: " << e.what() << "\n";
     return exit_bad_input;
@@ -81,6 +131,12 @@ int run_command(const std::string& config_path, const std::string& out_dir, cons
     return 1;
   }
   const auto& s = result.summary;
+  if (!result.complete) {
+    std::fprintf(stderr, "partflow: stopped at step %lld of %lld; checkpoint written. Continue with: partflow run --resume %s\n",
+                 static_cast<long long>(s["steps"].get<std::int64_t>()),
+                 static_cast<long long>(s["derived"]["total_steps"].get<std::int64_t>()), out_dir.c_str());
+    return exit_stopped;
+  }
   std::printf("%dD, N = %zu, solid fraction %s, B = %.4g, k_star = %.4g: %lld steps in %.2f s\n",
               cfg.system.dimension, s["particles"].get<std::size_t>(),
               cfg.system.solid_fraction ? std::to_string(*cfg.system.solid_fraction).c_str() : "from file",
@@ -123,17 +179,20 @@ int main(int argc, char** argv) {
       "--set overrides any of them, e.g. --set contact.k_star=1e5 --set run.strain=50.\n"
       "Results: DIR/summary.json (time averages with standard errors; docs/outputs.md), DIR/summary.csv,\n"
       "DIR/timeseries.h5 (every sample and the cumulative averages of Babic eq 16), DIR/config.toml (resolved).\n"
-      "Exit codes: 0 done, 1 failed while running, 2 bad input (nothing was run).");
-  std::string config_path, out_dir = "partflow-run";
-  std::vector<std::string> sets;
-  bool force = false, quiet = false;
-  int threads = 0;
-  run->add_option("CONFIG", config_path, "TOML configuration file (default: the built-in Babic case)");
-  run->add_option("--out,-o", out_dir, "output directory (created if missing)")->capture_default_str();
-  run->add_option("--set,-s", sets, "override a key: section.key=value (repeatable)");
-  run->add_flag("--force", force, "overwrite an output directory that holds a finished run");
-  run->add_flag("--quiet,-q", quiet, "no start-up report or progress on stderr");
-  run->add_option("--threads,-t", threads, "OpenMP threads (default: run.threads, else all cores)");
+      "SIGINT/SIGTERM (Ctrl-C, a batch system's kill) checkpoint and stop; `partflow run --resume DIR` continues.\n"
+      "Exit codes: 0 done, 1 failed while running, 2 bad input (nothing was run), 3 stopped early (resumable).");
+  RunOptions ro;
+  run->add_option("CONFIG", ro.config_path, "TOML configuration file (default: the built-in Babic case)");
+  run->add_option("--out,-o", ro.out_dir, "output directory (created if missing)")->capture_default_str();
+  run->add_option("--set,-s", ro.sets, "override a key: section.key=value (repeatable)");
+  run->add_option("--resume", ro.resume_dir,
+                  "continue the stopped or killed run in DIR from its last checkpoint (same build and threads: "
+                  "bit-identical to an uninterrupted run)");
+  run->add_flag("--force", ro.force, "overwrite an output directory that holds another run");
+  run->add_flag("--quiet,-q", ro.quiet, "no start-up report or progress on stderr");
+  run->add_option("--threads,-t", ro.threads, "OpenMP threads (default: run.threads, else all cores)");
+  run->add_option("--stop-at-step", ro.stop_at_step, "checkpoint and stop after this step, as an interruption would")
+      ->group("");
 
   auto* validate = app.add_subcommand("validate", "Reproduce a paper's tables and compare (docs/validation/)");
   validate->require_subcommand(1);
@@ -166,7 +225,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : exit_bad_input;
   }
-  if (run->parsed()) return run_command(config_path, out_dir, sets, force, quiet, threads);
+  if (run->parsed()) return run_command(ro);
   if (babic->parsed()) {
     if (limit_text == "elastic") bopt.limits = {partflow::FrictionLimit::elastic};
     if (limit_text == "total") bopt.limits = {partflow::FrictionLimit::total};

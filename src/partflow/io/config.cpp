@@ -22,7 +22,8 @@ const std::map<std::string, std::vector<std::string>>& schema() {
       {"run",
        {"strain", "steps", "warmup_strain", "dt_fraction", "seed", "initial", "fluctuation", "grow_strain",
         "initial_file", "threads"}},
-      {"output", {"sample_interval", "snapshot_interval", "progress_interval", "solidlike_age", "profile_bins"}},
+      {"output", {"sample_interval", "snapshot_interval", "progress_interval", "solidlike_age", "profile_bins",
+                  "checkpoint_interval"}},
       {"neighbor", {"skin"}},
   };
   return s;
@@ -419,6 +420,10 @@ RunConfig load_config(const std::string& toml_text, const std::string& source,
     c.output.progress_interval = *s;
   }
 
+  if (auto s = r.number("output", "checkpoint_interval")) {
+    r.require(*s >= 0.0, "output.checkpoint_interval", *s, "checkpoint_interval >= 0 (wall-clock seconds; 0 = only when stopped)");
+    c.output.checkpoint_interval = *s;
+  }
   if (auto s = r.number("output", "solidlike_age")) {
     r.require(*s >= 0.0, "output.solidlike_age", *s, "solidlike_age >= 0 (in binary collision times T_bc)");
     c.output.solidlike_age = *s;
@@ -491,6 +496,7 @@ RunConfig load_config(const std::string& toml_text, const std::string& source,
   out.insert("output", toml::table{{"sample_interval", c.output.sample_interval},
                                    {"snapshot_interval", c.output.snapshot_interval},
                                    {"progress_interval", c.output.progress_interval},
+                                   {"checkpoint_interval", c.output.checkpoint_interval},
                                    {"solidlike_age", c.output.solidlike_age},
                                    {"profile_bins", c.output.profile_bins}});
   out.insert("neighbor", toml::table{{"skin", c.neighbor.skin}});

@@ -66,6 +66,28 @@ class Distributions {
 
   int profile_bins() const { return bins_; }
 
+  void save(CheckpointWriter& w) const {
+    w.value(samples_);
+    w.value(contact_number_counts_);
+    w.value(angle_counts_);
+    w.value(duration_counts_);
+    w.array(profile_sum_);
+    w.array(profile_count_);
+    w.array(gr_counts_);
+    w.value(gr_reference_);
+  }
+  void load(CheckpointReader& r) {
+    samples_ = r.value<std::int64_t>();
+    contact_number_counts_ = r.value<decltype(contact_number_counts_)>();
+    angle_counts_ = r.value<decltype(angle_counts_)>();
+    duration_counts_ = r.value<decltype(duration_counts_)>();
+    profile_sum_ = r.array<double>();
+    profile_count_ = r.array<std::int64_t>();
+    gr_counts_ = r.array<std::int64_t>();
+    gr_reference_ = r.value<std::int64_t>();
+    if (profile_sum_.size() != static_cast<std::size_t>(bins_)) r.fail("velocity profile bins");
+  }
+
   void add(const ParticleData<Dim>& p, const LeesEdwardsBox<Dim>& box, const std::vector<PairSample<Dim>>& pairs,
            const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& partner, std::size_t npairs,
            const ContactEvents& events) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "partflow/contact/contact_parameters.hpp"
+#include "partflow/io/checkpoint.hpp"
 #include "partflow/measure/observables.hpp"
 #include "partflow/measure/statistics.hpp"
 #include "partflow/sim/simulation.hpp"
@@ -34,6 +35,27 @@ struct TimeSeries {
     return nullptr;
   }
   std::size_t samples() const { return step.size(); }
+
+  void save(CheckpointWriter& w) const {
+    w.value<std::uint64_t>(names.size());
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      w.text(names[c]);
+      w.array(columns[c]);
+    }
+    w.array(step);
+    w.value(first_averaged_sample);
+  }
+  void load(CheckpointReader& r) {
+    const auto n = r.value<std::uint64_t>();
+    names.clear();
+    columns.clear();
+    for (std::uint64_t c = 0; c < n; ++c) {
+      names.push_back(r.text());
+      columns.push_back(r.array<double>());
+    }
+    step = r.array<std::int64_t>();
+    first_averaged_sample = r.value<std::int64_t>();
+  }
 };
 
 /// Scales that make the papers' dimensionless groups (Babic section 3.1,

@@ -11,6 +11,7 @@
 
 #include "partflow/box/lees_edwards_box.hpp"
 #include "partflow/core/vec.hpp"
+#include "partflow/io/checkpoint.hpp"
 #include "partflow/particles/particle_data.hpp"
 
 namespace partflow {
@@ -23,8 +24,13 @@ struct ContactHistory {
   Vec<Dim> tangential_spring{};  // accumulated tangential displacement (Babic eq 5 / K_s)
   std::int64_t contact_start = 0;  // step at which the current contact began
   double onset_overlap = 0.0;      // overlap at the first step of contact (incremental normal spring)
-  bool in_contact = false;
+  // 0 or 1. Two 32-bit words rather than a bool so that the struct has no
+  // padding: checkpoints copy it byte for byte and must be deterministic.
+  std::uint32_t in_contact = 0;
+  std::uint32_t reserved = 0;
 };
+static_assert(sizeof(ContactHistory<2>) == 2 * 8 + 8 + 8 + 8 && sizeof(ContactHistory<3>) == 3 * 8 + 8 + 8 + 8,
+              "ContactHistory must have no padding");
 
 template <int Dim>
 class NeighborList {
@@ -123,6 +129,33 @@ class NeighborList {
   /// Time of the last build and the range it covered (reported in diagnostics).
   double build_time() const { return build_time_; }
   double range() const { return range_; }
+
+  /// The list and its histories, exactly (checkpoints). The cell grid is
+  /// rebuilt at the next list build and needs no saving.
+  void save(CheckpointWriter& w) const {
+    w.array(row_start);
+    w.array(first);
+    w.array(partner);
+    w.array(history);
+    w.array(as_partner_start);
+    w.array(as_partner);
+    w.value(skin);
+    w.value(builds);
+    w.value(range_);
+    w.value(build_time_);
+  }
+  void load(CheckpointReader& r) {
+    row_start = r.array<std::uint32_t>();
+    first = r.array<std::uint32_t>();
+    partner = r.array<std::uint32_t>();
+    history = r.array<ContactHistory<Dim>>();
+    as_partner_start = r.array<std::uint32_t>();
+    as_partner = r.array<std::uint32_t>();
+    skin = r.value<double>();
+    builds = r.value<int>();
+    range_ = r.value<double>();
+    build_time_ = r.value<double>();
+  }
 
  private:
   std::vector<std::uint32_t> cell_start_;

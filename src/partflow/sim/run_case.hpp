@@ -3,6 +3,7 @@
 // tests, so that all three run exactly the same code.
 #pragma once
 
+#include <csignal>
 #include <functional>
 #include <optional>
 #include <string>
@@ -20,12 +21,28 @@ using ProgressCallback = std::function<void(std::int64_t, std::int64_t)>;
 struct CaseResult {
   nlohmann::json summary;
   TimeSeries series;
+  bool complete = true;  // false: stopped early (interrupt or stop_at_step), resumable
 };
 
-/// Run the configured case to the end. With an output directory, writes
-/// config.toml, timeseries.h5, summary.csv and summary.json there.
+/// How a run is driven beyond its configuration.
+struct RunControl {
+  bool resume = false;               // continue from output_dir/checkpoint.bin
+  std::int64_t stop_at_step = 0;     // > 0: checkpoint and stop after this step, as if interrupted
+  const volatile std::sig_atomic_t* interrupted = nullptr;  // set by SIGINT/SIGTERM: checkpoint and stop
+};
+
+/// The checkpoint file of a run directory.
+std::string checkpoint_path(const std::string& output_dir);
+
+/// The resolved configuration stored in a checkpoint (for --resume).
+std::string checkpoint_config(const std::string& output_dir);
+
+/// Run the configured case to the end (or until stopped, see RunControl).
+/// With an output directory, writes config.toml, timeseries.h5, summary.csv
+/// and summary.json there, and checkpoints every output.checkpoint_interval
+/// seconds of wall time, when stopped, and at the end.
 CaseResult run_case(const RunConfig& config, const std::optional<std::string>& output_dir,
-                    const ProgressCallback& progress = {});
+                    const ProgressCallback& progress = {}, const RunControl& control = {});
 
 /// Print the derived parameters (k, C_n, T_bc, dt, steps, B, k_star).
 std::string describe_derived(const RunConfig& config);

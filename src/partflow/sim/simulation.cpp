@@ -138,7 +138,7 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
       return;
     }
     if (!h.in_contact) {
-      h.in_contact = true;
+      h.in_contact = 1;
       h.contact_start = now;
       h.onset_overlap = rsum - std::sqrt(dist2);
     }
@@ -255,6 +255,55 @@ double Simulation<Dim>::mechanical_energy() const {
       },
       law_);
   return e;
+}
+
+template <int Dim>
+void Simulation<Dim>::save(CheckpointWriter& w) const {
+  const auto& p = particles_;
+  w.value<std::int32_t>(Dim);
+  w.array(p.position);
+  w.array(p.velocity);
+  w.array(p.angular_velocity);
+  w.array(p.force);
+  w.array(p.torque);
+  w.array(p.radius);
+  w.array(p.final_radius);
+  w.array(p.mass);
+  w.array(p.inertia);
+  w.array(p.nonaffine_displacement);
+  w.value(box_.lengths());
+  w.value(box_.lees_edwards_offset());
+  neighbors_.save(w);
+  w.array(std::vector<PairForce<Dim>>(pair_forces_.begin(),
+                                      pair_forces_.begin() + static_cast<std::ptrdiff_t>(neighbors_.pairs())));
+  w.value(events_);
+  w.value(time_);
+  w.value(step_);
+}
+
+template <int Dim>
+void Simulation<Dim>::load(CheckpointReader& r) {
+  if (r.value<std::int32_t>() != Dim) r.fail("dimension");
+  auto& p = particles_;
+  p.position = r.array<Vec<Dim>>();
+  p.velocity = r.array<Vec<Dim>>();
+  p.angular_velocity = r.array<Spin<Dim>>();
+  p.force = r.array<Vec<Dim>>();
+  p.torque = r.array<Spin<Dim>>();
+  p.radius = r.array<double>();
+  p.final_radius = r.array<double>();
+  p.mass = r.array<double>();
+  p.inertia = r.array<double>();
+  p.nonaffine_displacement = r.array<Vec<Dim>>();
+  const auto lengths = r.value<Vec<Dim>>();
+  box_ = LeesEdwardsBox<Dim>(lengths, config_.shear_rate);
+  box_.set_lees_edwards_offset(r.value<double>());
+  neighbors_.load(r);
+  pair_forces_ = r.array<PairForce<Dim>>();
+  pair_samples_.clear();
+  events_ = r.value<ContactEvents>();
+  time_ = r.value<double>();
+  step_ = r.value<std::int64_t>();
 }
 
 template class Simulation<2>;

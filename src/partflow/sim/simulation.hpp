@@ -87,6 +87,12 @@ class Simulation {
   /// Per-pair samples of the last sampling step (valid for neighbors().pairs()).
   const std::vector<PairSample<Dim>>& pair_samples() const { return pair_samples_; }
 
+  /// Everything needed to continue bit-identically (checkpoints): the
+  /// particles, box offset, neighbor list with histories, pair forces,
+  /// pending events, time and step. The configuration is saved by the caller.
+  void save(CheckpointWriter& w) const;
+  void load(CheckpointReader& r);
+
   /// The touching pairs and their forces as of the last step.
   std::vector<ContactRecord<Dim>> contacts() const;
 

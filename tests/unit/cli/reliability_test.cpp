@@ -1,0 +1,178 @@
+// Reliability of real runs (docs/reliability.md): checkpoint and resume are
+// bit-identical to an uninterrupted run; SIGTERM stops cleanly and
+// resumably; SIGKILL at random moments never corrupts what was written and
+// the run still finishes bit-identically; numerical blow-ups stop with a
+// diagnosis; results do not depend on the thread count.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh(const std::string& name) {
+  auto p = fs::temp_directory_path() / ("partflow_reliability_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+int run(const std::string& args, std::string* output = nullptr, const std::string& env = "") {
+  const std::string cmd = env + " " + std::string(PARTFLOW_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+nlohmann::json summary_without_timing(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  auto s = nlohmann::json::parse(in);
+  for (const char* k : {"wall_time_s", "resumed", "threads"}) s.erase(k);
+  return s;
+}
+
+/// A 3D random-grow case in a config file (the built-in default is 2D with B given).
+std::string config_3d(int particles, const std::string& run_keys) {
+  const auto path = fs::temp_directory_path() / ("partflow_reliability_3d_" + std::to_string(particles) + ".toml");
+  std::ofstream f(path);
+  f << "[system]\ndimension = 3\nparticles = " << particles << "\nsolid_fraction = 0.6\n"
+    << "[contact]\nk_star = 1e4\nrestitution = 0.7\n"
+    << "[run]\ninitial = \"random-grow\"\n" << run_keys;
+  return path.string();
+}
+
+const std::string small_2d = "--set run.strain=20 --set run.warmup_strain=2";
+const std::string small_3d = config_3d(200, "grow_strain = 0.5\nstrain = 2.0\nwarmup_strain = 1.0\n");
+
+TEST(Reliability, ResumeIsBitIdentical) {
+  for (const std::string& args : {small_2d, small_3d}) {
+    const auto a = fresh("full"), b = fresh("split");
+    ASSERT_EQ(run("run -q " + args + " --out " + a.string()), 0);
+    // Stop half-way as an interruption would, then resume.
+    std::string out;
+    ASSERT_EQ(run("run -q " + args + " --stop-at-step 2500 --out " + b.string(), &out), 3) << out;
+    {
+      std::ifstream in(b / "summary.json");
+      EXPECT_FALSE(nlohmann::json::parse(in)["complete"].get<bool>());  // an interrupted run says so
+    }
+    ASSERT_EQ(run("run -q --resume " + b.string(), &out), 0) << out;
+    EXPECT_EQ(bytes(a / "checkpoint.bin"), bytes(b / "checkpoint.bin")) << "final states differ";
+    EXPECT_EQ(summary_without_timing(a), summary_without_timing(b));
+    // A finished run is not resumed, and its directory is not overwritten by accident.
+    EXPECT_EQ(run("run -q --resume " + a.string(), &out), 2);
+    EXPECT_NE(out.find("already complete"), std::string::npos);
+    EXPECT_EQ(run("run -q " + args + " --out " + a.string()), 2);
+  }
+}
+
+pid_t start(const std::string& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string cmd = std::string(PARTFLOW_BINARY) + " " + args + " > /dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+TEST(Reliability, SigtermStopsCleanlyAndResumes) {
+  const auto dir = fresh("sigterm");
+  const pid_t pid = start("run -q --set run.strain=200 --set run.warmup_strain=2 --out " + dir.string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  std::ifstream in(dir / "summary.json");
+  ASSERT_TRUE(in.good());
+  EXPECT_FALSE(nlohmann::json::parse(in)["complete"].get<bool>());
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
+}
+
+TEST(Reliability, SigkillAtRandomMomentsLosesNothing) {
+  // Checkpoints every 0.05 s of wall time, kills at random moments (during
+  // steps, checkpoint writes, output writes): after each kill every file
+  // present must be complete, and resuming until done must reproduce the
+  // uninterrupted run exactly.
+  const std::string args = small_2d + " --set run.strain=40 --set output.checkpoint_interval=0.05";
+  const auto reference = fresh("kill_reference"), dir = fresh("kill");
+  ASSERT_EQ(run("run -q " + args + " --out " + reference.string()), 0);
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> delay_ms(30, 400);
+  bool first = true;
+  int kills = 0;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    const std::string cmd = first || !fs::exists(dir / "checkpoint.bin") ? "run -q " + args + " --force --out " + dir.string()
+                                                                          : "run -q --resume " + dir.string();
+    const pid_t pid = start(cmd);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    const bool killed = kill(pid, SIGKILL) == 0;
+    int status = 0;
+    waitpid(pid, &status, 0);
+    first = false;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;  // it finished before the kill
+    ASSERT_TRUE(killed);
+    ++kills;
+    // Whatever exists is whole: a checkpoint that resumes, a summary that parses.
+    if (fs::exists(dir / "summary.json")) {
+      std::ifstream in(dir / "summary.json");
+      EXPECT_FALSE(nlohmann::json::parse(in, nullptr, false).is_discarded());
+    }
+  }
+  EXPECT_GE(kills, 3);
+  std::string out;
+  if (!fs::exists(dir / "summary.json") || !summary_without_timing(dir).value("complete", false))
+    ASSERT_EQ(run("run -q --resume " + dir.string(), &out), 0) << out;
+  EXPECT_EQ(bytes(reference / "checkpoint.bin"), bytes(dir / "checkpoint.bin"));
+  EXPECT_EQ(summary_without_timing(reference), summary_without_timing(dir));
+}
+
+TEST(Reliability, BlowUpIsDiagnosed) {
+  // A contact far too soft for the shear rate (B = 3): particles pass
+  // through each other; the run must stop and say why.
+  const auto dir = fresh("blowup");
+  std::string out;
+  EXPECT_EQ(run("run -q --set contact.B=3 --set run.strain=20 --set run.warmup_strain=1 --out " + dir.string(), &out), 1);
+  EXPECT_NE(out.find("blow-up"), std::string::npos) << out;
+  EXPECT_NE(out.find("dt_fraction"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir / "diagnostic" / "snapshots.h5"));
+}
+
+TEST(Reliability, ThreadCountDoesNotChangeResults) {
+  // Large enough for the parallel loops (> 2048 particles, > 8192 pairs).
+  // Pair forces go to a buffer and are gathered per particle in a fixed
+  // order, so even different thread counts give bit-identical results.
+  const std::string args = config_3d(2500, "grow_strain = 0.2\nsteps = 1500\nwarmup_strain = 0.2\n");
+  // Passive waiting: ctest runs tests side by side on two cores, and
+  // spinning OpenMP barriers on an oversubscribed machine are 40x slower.
+  const std::string env = "OMP_WAIT_POLICY=passive";
+  const auto one = fresh("t1"), two = fresh("t2"), again = fresh("t2b");
+  ASSERT_EQ(run("run -q --threads 1 " + args + " --out " + one.string(), nullptr, env), 0);
+  ASSERT_EQ(run("run -q --threads 2 " + args + " --out " + two.string(), nullptr, env), 0);
+  ASSERT_EQ(run("run -q --threads 2 " + args + " --out " + again.string(), nullptr, env), 0);
+  EXPECT_EQ(bytes(two / "checkpoint.bin"), bytes(again / "checkpoint.bin"));
+  EXPECT_EQ(bytes(one / "checkpoint.bin"), bytes(two / "checkpoint.bin"));
+}
+
+}  // namespace
