@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Whole-run throughput of the partflow binary in steady simple shear.
 #
-#   bash bench/throughput.sh            # quick (about 3-4 minutes on 2 cores)
+#   bash bench/throughput.sh            # quick (about 4 minutes on a quiet 2-core machine)
 #   bash bench/throughput.sh --long     # longer windows and more repetitions
 #   THREADS="1 2" bash bench/throughput.sh   # thread counts for N >= 8000 (default "1 2")
 #
@@ -108,7 +108,11 @@ for label, dim, n, cfg, s0, d1, d2, reps in cases:
             a, _ = run(cfg, s0 + d1, s0, th, tag + "-a")
             b, rss_kb = run(cfg, s0 + d2, s0, th, tag + "-b")
             dsteps = b["steps"] - a["steps"]
-            per_step.append((b["wall_time_s"] - a["wall_time_s"]) / dsteps)
+            dw = (b["wall_time_s"] - a["wall_time_s"]) / dsteps
+            if dw <= 0:  # the longer run was faster: other load on the machine swamped the difference
+                print(f"  warning: {tag}: non-positive time difference, repetition unusable", flush=True)
+                dw = float("nan")
+            per_step.append(dw)
             cpu_step.append((b["cpu_time_s"] - a["cpu_time_s"]) / dsteps)
             z.append(b["coordination_number"]["mean"])
             rss.append(rss_kb)

@@ -64,6 +64,9 @@ def partflow_case(n, threads, tag):
     a = run_partflow(n, s0 + d1, s0, threads, tag + "-a")
     b = run_partflow(n, s0 + d2, s0, threads, tag + "-b")
     per_step = (b["wall_time_s"] - a["wall_time_s"]) / (b["steps"] - a["steps"])
+    if per_step <= 0:  # the longer run was faster: other load on the machine swamped the difference
+        print(f"  warning: {tag}: non-positive time difference, repetition unusable", flush=True)
+        per_step = float("nan")
     cpu_per_step = (b["cpu_time_s"] - a["cpu_time_s"]) / (b["steps"] - a["steps"])
     st = b["stress"]["inertial"]
     return dict(per_step=per_step, cpu_per_step=cpu_per_step, steps=b["steps"] - a["steps"], derived=b["derived"], box=b["box"],
