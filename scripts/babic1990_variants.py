@@ -28,11 +28,25 @@ VARIANTS = [
 
 
 def run(binary, out, B, C, steps, sets):
-    base = ["system.dimension=2", "system.particles=30", f"system.solid_fraction={C}", f"contact.B={B}",
-            "contact.restitution=0.8", "contact.friction=0.5", "contact.tangential_stiffness_ratio=0.8",
-            f"run.steps={steps}", f"run.warmup_strain={0.1 * steps * 0.0445 * B}", "run.initial=hexagonal"]
-    args = [binary, "run", "--quiet", "--force", "--threads", "1", "--out", out]
-    for s in base + sets:
+    os.makedirs(out, exist_ok=True)
+    case = os.path.join(out, "case.toml")
+    with open(case, "w") as f:
+        f.write(f"""[system]
+dimension = 2
+particles = 30
+solid_fraction = {C}
+[contact]
+B = {B}
+restitution = 0.8
+friction = 0.5
+tangential_stiffness_ratio = 0.8
+[run]
+steps = {steps}
+warmup_strain = {0.1 * steps * 0.0445 * B}
+initial = "hexagonal"
+""")
+    args = [binary, "run", case, "--quiet", "--force", "--threads", "1", "--out", out]
+    for s in sets:
         args += ["--set", s]
     subprocess.run(args, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "summary.json")) as f:

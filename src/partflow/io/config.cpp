@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include <toml++/toml.h>
 
@@ -157,7 +158,27 @@ void check_known_keys(const toml::table& root, const std::string& source) {
   }
 }
 
+/// partflow configurations are ASCII. toml++ 3.3 (Debian 12) reaches
+/// undefined behaviour (__builtin_unreachable) on some non-ASCII characters,
+/// also where a malformed line makes it read ahead (found by
+/// fuzz/config_fuzzer.cpp), so every non-ASCII byte is refused with its
+/// position before the parser sees the text (docs/config.md).
+void check_ascii(std::string_view text, const std::string& source) {
+  std::size_t line = 1, column = 0;
+  for (const char ch : text) {
+    ++column;
+    if (ch == '\n') {
+      ++line;
+      column = 0;
+    } else if (static_cast<unsigned char>(ch) >= 0x80) {
+      throw ConfigError(source + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                        ": a non-ASCII character; partflow configurations must be plain ASCII (file names too)");
+    }
+  }
+}
+
 void apply_override(toml::table& root, const std::string& assignment) {
+  check_ascii(assignment, "--set " + assignment);
   const auto eq = assignment.find('=');
   const auto dot_pos = assignment.find('.');
   if (eq == std::string::npos || dot_pos == std::string::npos || dot_pos > eq)
@@ -223,8 +244,13 @@ seed = 1
 )";
 }
 
-RunConfig load_config(const std::string& toml_text, const std::string& source,
+RunConfig load_config(const std::string& toml_text_in, const std::string& source,
                       const std::vector<std::string>& overrides) {
+  // A leading UTF-8 byte-order mark is harmless; any other non-ASCII byte is refused.
+  constexpr std::string_view bom = "\xEF\xBB\xBF";
+  std::string_view toml_text = toml_text_in;
+  if (toml_text.substr(0, 3) == bom) toml_text.remove_prefix(3);
+  check_ascii(toml_text, source);
   toml::table root;
   try {
     root = toml::parse(toml_text, source);

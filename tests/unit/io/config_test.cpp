@@ -114,7 +114,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{base, {"run.initial=file"}, {"run.initial_file", "required"}},
         BadInput{base, {"system.aspect=[1,2,3]"}, {"system.aspect", "2D cell needs 2"}},
         BadInput{base, {"contact.friction_limit=coulomb"}, {"contact.friction_limit", "\"elastic\", \"total\""}},
-        BadInput{base, {"frictionless"}, {"--set frictionless", "section.key=value"}}));
+        BadInput{base, {"frictionless"}, {"--set frictionless", "section.key=value"}},
+        // Regressions found by fuzz/config_fuzzer.cpp (toml++ UB on non-ASCII input).
+        BadInput{std::string(base) + "\xEF\xBB\xBF[run]\n", {}, {"case.toml:8:", "non-ASCII"}},
+        BadInput{"[\xC8\x92", {}, {"case.toml:1:2", "non-ASCII"}},
+        BadInput{base, {"run.initial_file=\xC3\xA9.csv"}, {"non-ASCII"}}));
 
 }  // namespace
 }  // namespace partflow
