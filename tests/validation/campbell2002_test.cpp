@@ -167,7 +167,9 @@ TEST(Campbell2002, ConfinedCollisionLastsLongerThanBinary) {
       // The physics: confinement lengthens the contact.
       EXPECT_GT(ref, 1.02);
       EXPECT_LT(ref, 1.15);
-      if (previous_reference > 0.0) EXPECT_NEAR(ref, previous_reference, 0.01);  // one sphere is already a long line
+      if (previous_reference > 0.0) {
+        EXPECT_NEAR(ref, previous_reference, 0.01);  // one sphere is already a long line
+      }
       previous_reference = ref;
     }
   }

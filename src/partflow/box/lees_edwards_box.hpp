@@ -78,8 +78,17 @@ class LeesEdwardsBox {
       r[0] += offset_;
       image_vx = image_velocity();
     }
-    for (int a = 0; a < Dim; ++a)
-      if (a != 1) r[a] -= lengths_[a] * std::nearbyint(r[a] / lengths_[a]);
+    // r_x is in (-2 L_x, 2 L_x) after the offset shift, the others in
+    // (-L, L): two compare-and-subtract rounds bring each into [-L/2, L/2]
+    // without a rounding call (a library call on baseline x86-64).
+    for (int a = 0; a < Dim; ++a) {
+      if (a == 1) continue;
+      const double l = lengths_[a], half = 0.5 * l;
+      for (int round = 0; round < 2; ++round) {
+        if (r[a] > half) r[a] -= l;
+        else if (r[a] < -half) r[a] += l;
+      }
+    }
   }
 
   static double wrap_periodic(double x, double l) {

@@ -1,6 +1,6 @@
 // A contact law composed at compile time from a normal elastic law, a
 // viscous normal dashpot and the tangential spring-slider. The force driver
-// (sim/force_compute.hpp) calls evaluate() once per touching pair; nothing
+// (Simulation::compute_forces) calls evaluate() once per touching pair; nothing
 // here is virtual and nothing allocates.
 #pragma once
 
@@ -46,8 +46,11 @@ struct ContactLaw {
   NormalSpring spring_form = NormalSpring::overlap;
   bool tensile_normal_force = true;  // false: F_n = max(F_n, 0), no dashpot pull at separation
 
-  template <int Dim>
-  ContactForce<Dim> evaluate(const ContactGeometry<Dim>& g, double dt, Vec<Dim>& spring) const {
+  /// Measure = true also fills the energies and dissipation rates of the
+  /// pair (sampling steps); false computes only the force and the history.
+  template <bool Measure = true, int Dim>
+  [[gnu::always_inline]] inline ContactForce<Dim> evaluate(const ContactGeometry<Dim>& g, double dt,
+                                                           Vec<Dim>& spring) const {
     ContactForce<Dim> out{};
     const double f = normal.factor(g.overlap, g.contact_diameter);
     const double k = normal.stiffness;
@@ -58,10 +61,12 @@ struct ContactLaw {
     if (!tensile_normal_force && fn < 0.0) fn = 0.0;
     out.normal_spring_force = spring_force;
     out.normal_force = fn;
-    out.normal_damping_power = cn * g.normal_velocity * g.normal_velocity;
-    out.normal_potential_energy = normal.elastic_energy(g.overlap, g.contact_diameter);
+    if constexpr (Measure) {
+      out.normal_damping_power = cn * g.normal_velocity * g.normal_velocity;
+      out.normal_potential_energy = normal.elastic_energy(g.overlap, g.contact_diameter);
+    }
     const double limit = tangential.limit == FrictionLimit::elastic ? spring_force : fn;
-    const Vec<Dim> ft = tangential.evaluate(g, f, k, limit, dt, spring, out);
+    const Vec<Dim> ft = tangential.template evaluate<Measure>(g, f, k, limit, dt, spring, out);
     out.force = fn * g.normal + ft;
     return out;
   }

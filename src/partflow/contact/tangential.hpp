@@ -23,9 +23,12 @@ struct SpringSlider {
   /// length (the contact rolled since the last step), then integrate it by
   /// qdot dt (Babic eq 5) and apply the slider. `spring` is the pair's history.
   /// Returns the tangential force on j.
-  template <int Dim>
-  Vec<Dim> evaluate(const ContactGeometry<Dim>& g, double f, double normal_stiffness, double limit_force,
-                    double dt, Vec<Dim>& spring, ContactForce<Dim>& out) const {
+  /// With Measure = false (steps that are not sampled) only the force and
+  /// the spring are computed; the energy and power terms are left at zero.
+  template <bool Measure, int Dim>
+  [[gnu::always_inline]] inline Vec<Dim> evaluate(const ContactGeometry<Dim>& g, double f, double normal_stiffness,
+                                                  double limit_force, double dt, Vec<Dim>& spring,
+                                                  ContactForce<Dim>& out) const {
     const double old_length2 = dot(spring, spring);
     spring -= dot(spring, g.normal) * g.normal;
     const double new_length2 = dot(spring, spring);
@@ -49,20 +52,21 @@ struct SpringSlider {
       // that goes into the springs of sliding contacts whose limit grows;
       // the two differ in steady state by a few percent of Gamma, and only
       // the slip form closes the energy balance of eq 17 (docs/theory.md).
-      const double trial_length = std::sqrt(dot(spring, spring));
+      const double trial_length = Measure ? std::sqrt(dot(spring, spring)) : 0.0;
       if (kt > 0.0) spring = -(1.0 / kt) * ft;
-      const double slip = trial_length - std::sqrt(dot(spring, spring));
-      out.friction_power = dt > 0.0 ? cap * slip / dt : 0.0;
-      out.friction_power_sliding_velocity = -dot(ft, g.tangential_velocity);
-      out.tangential_damping_power = 0.0;
+      if constexpr (Measure) {
+        const double slip = trial_length - std::sqrt(dot(spring, spring));
+        out.friction_power = dt > 0.0 ? cap * slip / dt : 0.0;
+        out.friction_power_sliding_velocity = -dot(ft, g.tangential_velocity);
+      }
     } else {
       out.sliding = false;
-      out.friction_power = 0.0;
-      out.friction_power_sliding_velocity = 0.0;
-      out.tangential_damping_power = ct * dot(g.tangential_velocity, g.tangential_velocity);
+      if constexpr (Measure) out.tangential_damping_power = ct * dot(g.tangential_velocity, g.tangential_velocity);
     }
-    out.tangential_force = norm(ft);
-    out.tangential_potential_energy = 0.5 * kt * dot(spring, spring);
+    if constexpr (Measure) {
+      out.tangential_force = norm(ft);
+      out.tangential_potential_energy = 0.5 * kt * dot(spring, spring);
+    }
     return ft;
   }
 };

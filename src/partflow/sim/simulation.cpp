@@ -156,11 +156,12 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
                           (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
     g.normal_velocity = dot(g.relative_velocity, g.normal);
     g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
-    const ContactForce<Dim> cf = law.evaluate(g, dt, h.tangential_spring);
+    const ContactForce<Dim> cf = sample ? law.template evaluate<true>(g, dt, h.tangential_spring)
+                                        : law.template evaluate<false>(g, dt, h.tangential_spring);
     out.on_partner = cf.force;
     out.torque_first = torque_of(p.radius[i] * g.normal, -cf.force);
     out.torque_partner = torque_of(-p.radius[j] * g.normal, cf.force);
-    tally.max_overlap = std::max(tally.max_overlap, g.overlap / g.contact_diameter);
+    tally.max_overlap = std::max(tally.max_overlap, g.overlap * (0.25 / p.radius[i] + 0.25 / p.radius[j]));
     if (sample) pair_samples_[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
   };
   const Tally tally = parallel_reduce<Tally>(npairs, min_parallel_pairs, pair_force, [](Tally& total, const Tally& part) {

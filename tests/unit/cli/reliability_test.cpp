@@ -142,8 +142,9 @@ TEST(Reliability, SigkillAtRandomMomentsLosesNothing) {
   }
   EXPECT_GE(kills, 3);
   std::string out;
-  if (!fs::exists(dir / "summary.json") || !summary_without_timing(dir).value("complete", false))
+  if (!fs::exists(dir / "summary.json") || !summary_without_timing(dir).value("complete", false)) {
     ASSERT_EQ(run("run -q --resume " + dir.string(), &out), 0) << out;
+  }
   EXPECT_EQ(bytes(reference / "checkpoint.bin"), bytes(dir / "checkpoint.bin"));
   EXPECT_EQ(summary_without_timing(reference), summary_without_timing(dir));
 }
