@@ -75,11 +75,26 @@ nlohmann::json make_summary(const RunConfig& c, const DerivedParameters& d, cons
   s["config"] = c.resolved_toml;
 
   const auto avg = average(ts);
+  auto is_ratio = [](const std::string& n) {
+    return n == "slip_fraction" || n == "order_parameter" || n.rfind("fabric.", 0) == 0;
+  };
   for (const auto& name : ts.names) {
-    if (name == "time" || name == "strain" || name == "contacts_ended" || name == "contact_duration_steps") continue;
+    if (name == "time" || name == "strain" || name == "contacts_ended" || name == "contact_duration_steps" ||
+        name == "contacts" || name.rfind("contacts_", 0) == 0 || name.rfind("fabric_sum.", 0) == 0 || is_ratio(name))
+      continue;
     const auto& m = avg.at(name);
     put(s, name, value_json(m.mean, m.stderr_, m.blocks));
   }
+  // Per-contact averages as ratios of time-averaged sums (time_series.hpp).
+  const auto& contacts = avg.at("contacts");
+  auto per_contact = [&](const std::string& key, const std::string& numerator) {
+    const auto [r, e] = ratio(avg.at(numerator), contacts);
+    put(s, key, value_json(r, e, std::min(avg.at(numerator).blocks, contacts.blocks)));
+  };
+  per_contact("slip_fraction", "contacts_sliding");
+  per_contact("order_parameter", "contacts_solidlike");
+  for (const auto& name : ts.names)
+    if (name.rfind("fabric_sum.", 0) == 0) per_contact("fabric." + name.substr(11), name);
   // Elastic scaling tau d / k (3D) or tau / k (2D) = tau* / k_star
   // (Campbell eqs 4.2-4.3), where the contact has a linear stiffness.
   if (c.contact.model == NormalModel::linear) {

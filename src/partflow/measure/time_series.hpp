@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -102,12 +103,22 @@ void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& 
   ts.add("dissipation.total", (s.normal_damping_rate + s.tangential_damping_rate + s.friction_rate) / sc.dissipation,
          k);
   ts.add("mean_spin", -s.mean_spin / sc.rate, k);  // Babic tabulates Omega scaled by -gammadot
-  ts.add("slip_fraction", s.contacts ? static_cast<double>(s.sliding_contacts) / static_cast<double>(s.contacts) : 0.0,
-         k);
-  ts.add("order_parameter",
-         s.contacts ? static_cast<double>(s.solidlike_contacts) / static_cast<double>(s.contacts) : 0.0, k);
-  for (const auto& [name, ab] : tensor_components<Dim>())
-    ts.add("fabric." + name, s.contacts ? s.fabric_sum[ab[0]][ab[1]] / static_cast<double>(s.contacts) : 0.0, k);
+  // Per-contact averages (slip fraction, order parameter, fabric) are
+  // ratios; their time averages must be ratios of the time-averaged sums
+  // (make_summary), not averages of per-sample ratios, which would weigh a
+  // sample with one contact like one with a hundred, and count samples
+  // without contacts as zero. The per-sample ratios are NaN without contacts.
+  const double contacts = static_cast<double>(s.contacts);
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  ts.add("contacts", contacts, k);
+  ts.add("contacts_sliding", static_cast<double>(s.sliding_contacts), k);
+  ts.add("contacts_solidlike", static_cast<double>(s.solidlike_contacts), k);
+  ts.add("slip_fraction", s.contacts ? static_cast<double>(s.sliding_contacts) / contacts : none, k);
+  ts.add("order_parameter", s.contacts ? static_cast<double>(s.solidlike_contacts) / contacts : none, k);
+  for (const auto& [name, ab] : tensor_components<Dim>()) {
+    ts.add("fabric_sum." + name, s.fabric_sum[ab[0]][ab[1]], k);
+    ts.add("fabric." + name, s.contacts ? s.fabric_sum[ab[0]][ab[1]] / contacts : none, k);
+  }
   // Both partners of an ended contact took part in a collision (docs/outputs.md).
   ts.add("collision_frequency", 2.0 * static_cast<double>(ev.ended) / (n * interval_time) / sc.rate, k);
   ts.add("shear_band_indicator", shear_band_indicator, k);
