@@ -24,6 +24,8 @@ namespace {
 
 constexpr int exit_bad_input = 2;
 
+double number_or_nan(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
+
 double mean_of(const nlohmann::json& s, const char* a, const char* b, const char* c = nullptr) {
   const auto& v = c ? s[a][b][c] : s[a][b];
   return v.is_null() || v["mean"].is_null() ? NAN : v["mean"].get<double>();
@@ -147,10 +149,8 @@ int run_command(RunOptions o) {
               mean_of(s, "stress", "inertial", "xx"), stderr_of(s, "stress", "inertial", "xx"),
               mean_of(s, "stress", "inertial", "yy"), stderr_of(s, "stress", "inertial", "yy"));
   std::printf("  stress ratio tau_xy/tau_yy = %.4g +- %.2g   coordination number = %.4g +- %.2g\n",
-              s["stress_ratio"]["mean"].get<double>(),
-              s["stress_ratio"]["stderr"].is_null() ? NAN : s["stress_ratio"]["stderr"].get<double>(),
-              s["coordination_number"]["mean"].get<double>(),
-              s["coordination_number"]["stderr"].is_null() ? NAN : s["coordination_number"]["stderr"].get<double>());
+              number_or_nan(s["stress_ratio"]["mean"]), number_or_nan(s["stress_ratio"]["stderr"]),
+              number_or_nan(s["coordination_number"]["mean"]), number_or_nan(s["coordination_number"]["stderr"]));
   if (config_path.empty() && sets.empty())
     std::printf("  Babic, Shen & Shen (1990) Table 2 for this case (B = 0.01, C = 0.8): tau21* = 4.58, tau11* = 6.27, "
                 "tau22* = 16.16, c = 0.850\n");

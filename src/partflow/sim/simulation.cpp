@@ -37,11 +37,34 @@ void Simulation<Dim>::finish_setup() {
                         "smaller skin");
   update_radii();
   neighbors_.build(particles_, box_, time_);
+  if (config_.run.initial == InitialState::file) refuse_overlapping_start();
   for (auto& f : particles_.force) f = Vec<Dim>{};
   for (auto& t : particles_.torque) t = Spin<Dim>{};
   // Initial forces, so that the first half kick uses F(t = 0).
   std::visit([&](const auto& law) { compute_forces(law, false); }, law_);
   gather_forces();
+}
+
+template <int Dim>
+void Simulation<Dim>::refuse_overlapping_start() const {
+  // A file start may hold touching particles (a collision caught in the
+  // act), but overlaps beyond 5% of the pair diameter would be released
+  // violently at the first step: most likely a unit or diameter mistake.
+  constexpr double tolerance = 0.05;
+  const auto& p = particles_;
+  for (std::size_t k = 0; k < neighbors_.pairs(); ++k) {
+    const std::uint32_t i = neighbors_.first[k], j = neighbors_.partner[k];
+    Vec<Dim> r = p.position[j] - p.position[i];
+    double vx;
+    box_.minimum_image(r, vx);
+    const double rsum = p.radius[i] + p.radius[j];
+    const double overlap = rsum - norm(r);
+    const double d = 4.0 * p.radius[i] * p.radius[j] / rsum;
+    if (overlap > tolerance * d)
+      throw ConfigError(config_.run.initial_file + ": particles " + std::to_string(i) + " and " + std::to_string(j) +
+                        " overlap by " + std::to_string(overlap / d) + " of their diameter; at most " +
+                        std::to_string(tolerance) + " is allowed in an initial configuration");
+  }
 }
 
 template <int Dim>

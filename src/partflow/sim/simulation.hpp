@@ -117,6 +117,7 @@ class Simulation {
   std::int64_t solidlike_age_steps_ = 0;
 
   void finish_setup();
+  void refuse_overlapping_start() const;
   void update_radii();
   void rebuild_if_needed();
   template <class Law>

@@ -92,3 +92,36 @@ TEST(Cli, BadInputExitsTwoWithOneMessageAndWritesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, InitialFileErrorsAreReported) {
+  const auto dir = scratch("file_errors");
+  std::filesystem::create_directories(dir);
+  const auto cfg = dir / "case.toml", csv = dir / "start.csv";
+  auto write_case = [&](const std::string& rows) {
+    std::ofstream(csv) << rows;
+    std::ofstream(cfg) << "[system]\nbox = [10.0, 10.0]\n[contact]\nstiffness = 1e4\n[run]\nsteps = 10\n"
+                       << "initial = \"file\"\ninitial_file = \"" << csv.string() << "\"\n";
+  };
+  // Overlapping particles (by 20% of a diameter) are refused, naming both.
+  write_case("x,y,vx,vy,wz,diameter\n1.0,1.0,0,0,0,1.0\n1.8,1.0,0,0,0,1.0\n");
+  Result r = run("run " + cfg.string() + " --out " + (dir / "out1").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("particles 0 and 1 overlap"), std::string::npos) << r.output;
+  // A missing column and a malformed number are refused with the file and line.
+  write_case("x,y,vx,vy,diameter\n1.0,1.0,0,0,1.0\n3.0,1.0,0,0,1.0\n");
+  r = run("run " + cfg.string() + " --out " + (dir / "out2").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no column \"wz\""), std::string::npos) << r.output;
+  write_case("x,y,vx,vy,wz,diameter\n1.0,1.0,0,0,0,1.0\n3.0,one,0,0,0,1.0\n");
+  r = run("run " + cfg.string() + " --out " + (dir / "out3").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(":3: value \"one\""), std::string::npos) << r.output;
+  // Touching (a collision about to happen) is fine.
+  write_case("x,y,vx,vy,wz,diameter\n1.0,1.0,1,0,0,1.0\n2.0,1.0,-1,0,0,1.0\n");
+  r = run("run -q " + cfg.string() + " --out " + (dir / "out4").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
