@@ -12,6 +12,7 @@ template <int Dim>
 Simulation<Dim>::Simulation(const RunConfig& config) : config_(config) {
   make_initial_state<Dim>(config_, particles_, box_);
   finish_setup();
+  if (config_.run.initial == InitialState::file) refuse_overlapping_start();
 }
 
 template <int Dim>
@@ -37,7 +38,6 @@ void Simulation<Dim>::finish_setup() {
                         "smaller skin");
   update_radii();
   neighbors_.build(particles_, box_, time_);
-  if (config_.run.initial == InitialState::file) refuse_overlapping_start();
   for (auto& f : particles_.force) f = Vec<Dim>{};
   for (auto& t : particles_.torque) t = Spin<Dim>{};
   // Initial forces, so that the first half kick uses F(t = 0).

@@ -115,7 +115,7 @@ TEST(Reliability, SigkillAtRandomMomentsLosesNothing) {
   // steps, checkpoint writes, output writes): after each kill every file
   // present must be complete, and resuming until done must reproduce the
   // uninterrupted run exactly.
-  const std::string args = small_2d + " --set run.strain=40 --set output.checkpoint_interval=0.05";
+  const std::string args = small_2d + " --set run.strain=200 --set output.checkpoint_interval=0.05";
   const auto reference = fresh("kill_reference"), dir = fresh("kill");
   ASSERT_EQ(run("run -q " + args + " --out " + reference.string()), 0);
   std::mt19937 rng(17);
