@@ -285,6 +285,42 @@ def check_kill(binary, work):
         check(os.path.exists(os.path.join(out, item.text.strip().partition(":")[0])), "killed run: XDMF files exist")
 
 
+def check_run_outputs(d):
+    """timeseries.h5 with h5py, summary.csv with the csv module, against summary.json."""
+    import csv
+    import json
+
+    import numpy as np
+    with open(os.path.join(d, "summary.json")) as f:
+        s = json.load(f)
+    check(s["complete"] is True, "summary.json: complete")
+    with h5py.File(os.path.join(d, "timeseries.h5"), "r") as f:
+        ts = f["timeseries"]
+        n = ts["step"].shape[0]
+        check(n > 10, "timeseries.h5: samples")
+        first = int(f.attrs["first_averaged_sample"])
+        for name in ["stress.inertial.xy", "stress.inertial.yy", "coordination_number", "dissipation.total"]:
+            x = ts[name][()]
+            check(x.shape == (n,), f"timeseries.h5: {name} shape")
+            check(np.isfinite(x).all(), f"timeseries.h5: {name} finite")
+            cum = f["cumulative"][name][()]
+            check(abs(cum[-1] - x.mean()) <= 1e-9 * max(1.0, abs(x.mean())), f"cumulative/{name} ends at the mean (eq 16)")
+        # The summary's mean is the mean of the samples after the warm-up.
+        txy = ts["stress.inertial.xy"][()][first:]
+        m = s["stress"]["inertial"]["xy"]["mean"]
+        check(abs(txy.mean() - m) <= 1e-9 * abs(m), "summary mean = time-series mean after warm-up")
+        spec = f["spectrum/stress_xy"]
+        check(spec["angular_frequency"].shape == spec["periodogram"].shape == spec["smoothed"].shape,
+              "spectrum datasets share a grid")
+    with open(os.path.join(d, "summary.csv")) as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == 1, "summary.csv: one row")
+    row = rows[0]
+    for key in ["stress.inertial.xy", "stress.inertial.xy.stderr", "coordination_number", "energy_balance_residual"]:
+        check(key in row and row[key] != "", f"summary.csv: column {key}")
+    check(abs(float(row["stress.inertial.xy"]) - m) <= 1e-6 * abs(m), "summary.csv agrees with summary.json")
+
+
 def main():
     binary, script = sys.argv[1], sys.argv[2]
     keep = "--keep" in sys.argv
@@ -292,6 +328,7 @@ def main():
     d = os.path.join(work, "run")
     try:
         run_partflow(binary, d, "output.snapshot_interval=1", "run.strain=3", "run.warmup_strain=1")
+        check_run_outputs(d)
         names = check_hdf5(d)
         check_xdmf(d, names)
         check_dump(d, names)

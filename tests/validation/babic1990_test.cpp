@@ -89,3 +89,23 @@ TEST(Babic1990, PhaseChangeInCoordinationNumber) {
 
 }  // namespace
 }  // namespace partflow
+
+namespace partflow {
+namespace {
+
+TEST(Babic1990, RollingCycleAtTheDensestPoint) {
+  // Babic section 5, fig 22: at C = 0.9, B = 0.001 the disks roll in layers
+  // and tau_xy has a dominant angular frequency of 16.3 gammadot (period
+  // 0.383/gammadot, about 2D/(gammadot b)). 600k steps (the paper ran 500k)
+  // give a frequency resolution of 2 pi / 24 = 0.26 gammadot; the peak must
+  // lie within 5% of 16.3 in both the periodogram and the Parzen estimate.
+  RunConfig c = load_config(babic1990_case_config(0.001, 0.9, FrictionLimit::elastic, 600000, 1), "babic1990",
+                            {"output.sample_interval=0.005"});
+  const auto s = run_case(c, std::nullopt).summary;
+  const auto& spec = s["spectrum"]["stress_xy"];
+  EXPECT_NEAR(spec["dominant_frequency_periodogram"].get<double>(), 16.3, 0.05 * 16.3);
+  EXPECT_NEAR(spec["dominant_frequency_smoothed"].get<double>(), 16.3, 0.05 * 16.3);
+}
+
+}  // namespace
+}  // namespace partflow

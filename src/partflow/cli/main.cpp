@@ -19,6 +19,7 @@
 #include "partflow/io/output.hpp"
 #include "partflow/sim/run_case.hpp"
 #include "partflow/studies/babic1990.hpp"
+#include "partflow/version.hpp"
 
 namespace {
 
@@ -155,6 +156,15 @@ int run_command(RunOptions o) {
     std::printf("  Babic, Shen & Shen (1990) Table 2 for this case (B = 0.01, C = 0.8): tau21* = 4.58, tau11* = 6.27, "
                 "tau22* = 16.16, c = 0.850\n");
   std::printf("  outputs in %s/ (summary.json, summary.csv, timeseries.h5, config.toml)\n", out_dir.c_str());
+  // 2D runs with snapshots also get a picture of the last configuration with
+  // its contact forces (Babic fig 17 style), where Debian's matplotlib is.
+  const fs::path script = fs::path(partflow::build_info::source_dir) / "scripts" / "plot_configuration.py";
+  if (cfg.system.dimension == 2 && fs::exists(fs::path(out_dir) / "snapshots.h5") && fs::exists(script) &&
+      fs::exists("/usr/bin/python3")) {
+    const std::string png = (fs::path(out_dir) / "configuration.png").string();
+    const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out_dir + "' -o '" + png + "' > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) std::printf("  configuration picture: %s\n", png.c_str());
+  }
   return 0;
 }
 

@@ -24,7 +24,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
        {"strain", "steps", "warmup_strain", "dt_fraction", "seed", "initial", "fluctuation", "grow_strain",
         "initial_file", "threads"}},
       {"output", {"sample_interval", "snapshot_interval", "progress_interval", "solidlike_age", "profile_bins",
-                  "checkpoint_interval"}},
+                  "checkpoint_interval", "checkpoint_strain"}},
       {"neighbor", {"skin"}},
   };
   return s;
@@ -450,6 +450,10 @@ RunConfig load_config(const std::string& toml_text_in, const std::string& source
     r.require(*s >= 0.0, "output.checkpoint_interval", *s, "checkpoint_interval >= 0 (wall-clock seconds; 0 = only when stopped)");
     c.output.checkpoint_interval = *s;
   }
+  if (auto s = r.number("output", "checkpoint_strain")) {
+    r.require(*s >= 0.0, "output.checkpoint_strain", *s, "checkpoint_strain >= 0 (0 = by wall time only)");
+    c.output.checkpoint_strain = *s;
+  }
   if (auto s = r.number("output", "solidlike_age")) {
     r.require(*s >= 0.0, "output.solidlike_age", *s, "solidlike_age >= 0 (in binary collision times T_bc)");
     c.output.solidlike_age = *s;
@@ -523,6 +527,7 @@ RunConfig load_config(const std::string& toml_text_in, const std::string& source
                                    {"snapshot_interval", c.output.snapshot_interval},
                                    {"progress_interval", c.output.progress_interval},
                                    {"checkpoint_interval", c.output.checkpoint_interval},
+                                   {"checkpoint_strain", c.output.checkpoint_strain},
                                    {"solidlike_age", c.output.solidlike_age},
                                    {"profile_bins", c.output.profile_bins}});
   out.insert("neighbor", toml::table{{"skin", c.neighbor.skin}});

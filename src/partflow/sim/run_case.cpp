@@ -103,6 +103,10 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
     snapshots->write(sim);
   }
   const double checkpoint_every = c.output.checkpoint_interval;
+  const std::int64_t checkpoint_steps =
+      c.output.checkpoint_strain > 0.0
+          ? std::max<std::int64_t>(1, std::llround(c.output.checkpoint_strain / (c.shear_rate * d.dt)))
+          : 0;
   auto last_checkpoint = std::chrono::steady_clock::now();
   for (std::int64_t s = sim.steps_done() + 1; s <= d.total_steps; ++s) {
     const bool take = (s % d.sample_every == 0) || s == d.total_steps;
@@ -119,14 +123,23 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
                           sim.neighbors().partner, sim.neighbors().pairs(), ev);
       last_sample_step = s;
       const double overlap = sim.max_relative_overlap();
-      if (!std::isfinite(sample.kinetic_flux[0][0]) || !std::isfinite(sample.contact_flux[0][0]) || overlap > 0.5)
+      // Fluctuation energy per particle beyond 1e6 m (gammadot d)^2: no
+      // shear flow of these particles produces it; the integration diverged.
+      const double energy_per_particle = (sample.translational_energy + sample.rotational_energy) *
+                                         sim.box().volume() / static_cast<double>(sim.particles().size());
+      const double energy_scale = d.mass * std::pow(c.shear_rate * c.system.diameter, 2);
+      if (!std::isfinite(sample.kinetic_flux[0][0]) || !std::isfinite(sample.contact_flux[0][0]) || overlap > 0.5 ||
+          energy_per_particle > 1e6 * energy_scale)
         throw_blow_up(c, sim, s, overlap, dir);
     }
     if (snapshots && (s % d.snapshot_every == 0 || s == d.total_steps)) snapshots->write(sim);
     if (progress && (s & 1023) == 0) progress(s, d.total_steps);
     const bool stop = (control.interrupted && *control.interrupted) || (control.stop_at_step > 0 && s == control.stop_at_step);
-    if (dir && (s & 255) == 0 && checkpoint_every > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >= checkpoint_every) {
+    const bool by_strain = checkpoint_steps > 0 && s % checkpoint_steps == 0;
+    const bool by_time = (s & 255) == 0 && checkpoint_every > 0 &&
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+                             checkpoint_every;
+    if (dir && (by_strain || by_time) && !(stop && s < d.total_steps)) {
       save_checkpoint(checkpoint_path(*dir), c, sim, r.series, distributions, last_sample_step);
       last_checkpoint = std::chrono::steady_clock::now();
     }

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../bad_inputs.hpp"
+
 namespace {
 
 struct Result {
@@ -122,6 +124,40 @@ TEST(Cli, InitialFileErrorsAreReported) {
   write_case("x,y,vx,vy,wz,diameter\n1.0,1.0,1,0,0,1.0\n2.0,1.0,-1,0,0,1.0\n");
   r = run("run -q " + cfg.string() + " --out " + (dir / "out4").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
+
+namespace {
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+TEST(Cli, EveryBadInputExitsTwoWithItsMessageAndWritesNothing) {
+  // The same catalogue as the loader test, through the binary: exit code 2,
+  // the message's parts on stderr, no output directory created.
+  const auto dir = scratch("bad_catalogue");
+  std::filesystem::create_directories(dir);
+  int k = 0;
+  for (const auto& bad : partflow::test_support::bad_inputs()) {
+    std::ofstream(dir / "case.toml") << bad.text;
+    const auto out = dir / ("out" + std::to_string(k++));
+    std::string args = "run case.toml --out " + out.string();
+    for (const auto& s : bad.sets) args += " --set " + shell_quoted(s);
+    const std::string cmd = "cd " + dir.string() + " && " + std::string(PARTFLOW_BINARY) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string output;
+    std::array<char, 4096> buf;
+    while (std::fgets(buf.data(), buf.size(), pipe)) output += buf.data();
+    const int status = pclose(pipe);
+    SCOPED_TRACE(args);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << output;
+    for (const auto& part : bad.expected) EXPECT_NE(output.find(part), std::string::npos) << output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
 }
 
 }  // namespace

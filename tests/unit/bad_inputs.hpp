@@ -1,0 +1,60 @@
+// The catalogue of bad inputs, each with the parts its one error message
+// must contain. Used by the loader test (tests/unit/io/config_test.cpp) and
+// by the command-line test, which also checks exit code 2 and that nothing
+// is written (tests/unit/cli/cli_test.cpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace partflow::test_support {
+
+inline const char* bad_input_base = R"(
+[system]
+dimension = 2
+particles = 30
+solid_fraction = 0.8
+[contact]
+B = 0.01
+)";
+
+struct BadInput {
+  std::string text;
+  std::vector<std::string> sets;
+  std::vector<std::string> expected;  // substrings of the one message
+};
+
+inline std::vector<BadInput> bad_inputs() {
+  const std::string base = bad_input_base;
+  return {
+          BadInput{"[system\ndimension = 2\n", {}, {"case.toml:1", "malformed TOML"}},
+          BadInput{base, {"contact.frction=0.3"}, {"contact.frction", "did you mean contact.friction"}},
+          BadInput{std::string(base) + "[shaer]\nrate = 1\n", {}, {"[shaer]", "[shear]"}},
+          BadInput{base, {"contact.friction=\"high\""}, {"contact.friction", "\"high\"", "not a number"}},
+          BadInput{base, {"contact.k_star=100"}, {"more than one stiffness", "k_star, B or stiffness"}},
+          BadInput{"[system]\nparticles = 30\nsolid_fraction = 0.8\n", {}, {"no stiffness given"}},
+          BadInput{base, {"system.particles=1"}, {"system.particles", "2 <= N"}},
+          BadInput{base, {"system.solid_fraction=0.95"}, {"system.solid_fraction", "0.95", "hexagonal packing"}},
+          BadInput{base, {"system.dimension=3", "system.solid_fraction=0.8"}, {"system.solid_fraction", "close packing"}},
+          BadInput{base, {"contact.restitution=0"}, {"contact.restitution", "0 < restitution <= 1"}},
+          BadInput{base, {"contact.restitution=1.2"}, {"contact.restitution", "1.2"}},
+          BadInput{base, {"contact.friction=-0.1"}, {"contact.friction", "friction >= 0"}},
+          BadInput{base, {"contact.B=-1"}, {"contact.B", "must be > 0"}},
+          BadInput{base, {"shear.rate=-1"}, {"shear.rate", "rate > 0"}},
+          BadInput{base, {"run.dt_fraction=0.5"}, {"run.dt_fraction", "0.5", "unstable"}},
+          BadInput{base, {"contact.model=power"}, {"contact.exponent", "required"}},
+          BadInput{base, {"contact.exponent=1.5"}, {"contact.exponent", "only used with model = \"power\""}},
+          BadInput{base, {"contact.model=quadratic"}, {"contact.model", "\"quadratic\"", "\"linear\", \"hertz\", \"power\""}},
+          BadInput{base, {"run.strain=5", "run.steps=100"}, {"run.steps", "not both"}},
+          BadInput{base, {"system.dimension=3", "system.solid_fraction=0.6", "run.initial=hexagonal"}, {"run.initial", "2D start"}},
+          BadInput{base, {"run.initial=file"}, {"run.initial_file", "required"}},
+          BadInput{base, {"system.aspect=[1,2,3]"}, {"system.aspect", "2D cell needs 2"}},
+          BadInput{base, {"contact.friction_limit=coulomb"}, {"contact.friction_limit", "\"elastic\", \"total\""}},
+          BadInput{base, {"frictionless"}, {"--set frictionless", "section.key=value"}},
+          // Regressions found by fuzz/config_fuzzer.cpp (toml++ UB on non-ASCII input).
+          BadInput{std::string(base) + "\xEF\xBB\xBF[run]\n", {}, {"case.toml:8:", "non-ASCII"}},
+          BadInput{"[\xC8\x92", {}, {"case.toml:1:2", "non-ASCII"}},
+          BadInput{base, {"run.initial_file=\xC3\xA9.csv"}, {"non-ASCII"}}};
+}
+
+}  // namespace partflow::test_support
