@@ -89,18 +89,7 @@ void contact_geometries(const Simulation<Dim>& sim, std::vector<ContactGeometry<
     const double dist2 = dot(r, r);
     const double rsum = p.radius[i] + p.radius[j];
     if (dist2 >= rsum * rsum) continue;
-    const double dist = std::sqrt(dist2);
-    ContactGeometry<Dim> g;
-    g.normal = (1.0 / dist) * r;
-    g.overlap = rsum - dist;
-    g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
-    Vec<Dim> vj = p.velocity[j];
-    vj[0] += image_vx;
-    g.relative_velocity = (vj + cross(p.angular_velocity[j], -p.radius[j] * g.normal)) -
-                          (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
-    g.normal_velocity = dot(g.relative_velocity, g.normal);
-    g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
+    const ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, dist2);
     geo.push_back(g);
     springs.push_back(nl.history[k].tangential_spring);
   }

@@ -165,20 +165,8 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
       h.contact_start = now;
       h.onset_overlap = rsum - std::sqrt(dist2);
     }
-    const double dist = std::sqrt(dist2);
-    ContactGeometry<Dim> g;
-    g.normal = (1.0 / dist) * r;
-    g.overlap = rsum - dist;
+    ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, dist2);
     g.onset_overlap = h.onset_overlap;
-    g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
-    // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
-    Vec<Dim> vj = p.velocity[j];
-    vj[0] += image_vx;
-    g.relative_velocity = (vj + cross(p.angular_velocity[j], -p.radius[j] * g.normal)) -
-                          (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
-    g.normal_velocity = dot(g.relative_velocity, g.normal);
-    g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
     const ContactForce<Dim> cf = sample ? law.template evaluate<true>(g, dt, h.tangential_spring)
                                         : law.template evaluate<false>(g, dt, h.tangential_spring);
     out.on_partner = cf.force;

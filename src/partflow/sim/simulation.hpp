@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <random>
@@ -53,6 +54,30 @@ struct ContactRecord {
   Vec<Dim> branch;  // x_partner - x_first, minimum image
   Vec<Dim> force;   // on partner; -force on first
 };
+
+/// The geometry of a touching pair i, j with minimum-image separation
+/// r = x_j - x_i (|r|^2 = dist2 < (R_i + R_j)^2) and the x velocity image_vx
+/// that j's image carries: Babic eqs 1-3. onset_overlap is left to the caller.
+template <int Dim>
+inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::uint32_t i, std::uint32_t j,
+                                             const Vec<Dim>& r, double image_vx, double dist2) {
+  const double rsum = p.radius[i] + p.radius[j];
+  const double dist = std::sqrt(dist2);
+  ContactGeometry<Dim> g;
+  g.normal = (1.0 / dist) * r;
+  g.overlap = rsum - dist;
+  g.onset_overlap = 0.0;
+  g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
+  // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
+  Vec<Dim> vj = p.velocity[j];
+  vj[0] += image_vx;
+  g.relative_velocity = (vj + cross(p.angular_velocity[j], -p.radius[j] * g.normal)) -
+                        (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
+  g.normal_velocity = dot(g.relative_velocity, g.normal);
+  g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
+  return g;
+}
 
 /// Loops shorter than these run serially (ARCHITECTURE.md: small systems).
 inline constexpr std::size_t min_parallel_particles = 2048;
