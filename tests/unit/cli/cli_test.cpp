@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -32,7 +33,8 @@ Result run(const std::string& args) {
 }
 
 std::filesystem::path scratch(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("partflow_cli_test_" + name);
+  // The process id keeps concurrent test runs (two checkouts) apart.
+  auto p = std::filesystem::temp_directory_path() / ("partflow_cli_test_" + std::to_string(getpid()) + "_" + name);
   std::filesystem::remove_all(p);
   return p;
 }

@@ -23,7 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh(const std::string& name) {
-  auto p = fs::temp_directory_path() / ("partflow_reliability_" + name);
+  // The process id keeps concurrent test runs (two checkouts) apart.
+  auto p = fs::temp_directory_path() / ("partflow_reliability_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(p);
   return p;
 }
@@ -53,7 +54,8 @@ nlohmann::json summary_without_timing(const fs::path& dir) {
 
 /// A 3D random-grow case in a config file (the built-in default is 2D with B given).
 std::string config_3d(int particles, const std::string& run_keys) {
-  const auto path = fs::temp_directory_path() / ("partflow_reliability_3d_" + std::to_string(particles) + ".toml");
+  const auto path = fs::temp_directory_path() /
+                    ("partflow_reliability_" + std::to_string(getpid()) + "_3d_" + std::to_string(particles) + ".toml");
   std::ofstream f(path);
   f << "[system]\ndimension = 3\nparticles = " << particles << "\nsolid_fraction = 0.6\n"
     << "[contact]\nk_star = 1e4\nrestitution = 0.7\n"

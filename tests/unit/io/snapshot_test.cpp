@@ -2,6 +2,7 @@
 // a new Simulation started from snapshots.h5 holds exactly the positions,
 // velocities, spins, diameters, box and Lees-Edwards offset of the old one.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -17,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  auto p = fs::temp_directory_path() / ("partflow_snapshot_test_" + name);
+  auto p = fs::temp_directory_path() / ("partflow_snapshot_test_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
