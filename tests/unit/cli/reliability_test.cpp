@@ -64,10 +64,10 @@ std::string config_3d(int particles, const std::string& run_keys) {
 }
 
 const std::string small_2d = "--set run.strain=20 --set run.warmup_strain=2";
-const std::string small_3d = config_3d(200, "grow_strain = 0.5\nstrain = 2.0\nwarmup_strain = 1.0\n");
+std::string small_3d() { return config_3d(200, "grow_strain = 0.5\nstrain = 2.0\nwarmup_strain = 1.0\n"); }
 
 TEST(Reliability, ResumeIsBitIdentical) {
-  for (const std::string& args : {small_2d, small_3d}) {
+  for (const std::string& args : {small_2d, small_3d()}) {
     const auto a = fresh("full"), b = fresh("split");
     ASSERT_EQ(run("run -q " + args + " --out " + a.string()), 0);
     // Stop half-way as an interruption would, then resume.
