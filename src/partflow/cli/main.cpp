@@ -45,7 +45,7 @@ constexpr int exit_stopped = 3;  // stopped before the end; `partflow run --resu
 struct RunOptions {
   std::string config_path, out_dir = "partflow-run", resume_dir;
   std::vector<std::string> sets;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, out_given = false;
   int threads = 0;
   std::int64_t stop_at_step = 0;
 };
@@ -78,6 +78,14 @@ int run_command(RunOptions o) {
   } catch (const std::exception& e) {
     std::cerr << "partflow: error: --resume " << o.out_dir << ": " << e.what() << "\n";
     return exit_bad_input;
+  }
+  // Without --out, a fresh directory partflow-run, partflow-run-2, ... so
+  // that repeating a command never trips over an earlier result.
+  if (!resume && !o.out_given && !o.force) {
+    const std::string base = o.out_dir;
+    for (int k = 2; fs::exists(fs::path(o.out_dir) / "summary.json") || fs::exists(partflow::checkpoint_path(o.out_dir));
+         ++k)
+      o.out_dir = base + "-" + std::to_string(k);
   }
   const std::string& out_dir = o.out_dir;
   std::error_code ec;
@@ -193,7 +201,9 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done, 1 failed while running, 2 bad input (nothing was run), 3 stopped early (resumable).");
   RunOptions ro;
   run->add_option("CONFIG", ro.config_path, "TOML configuration file (default: the built-in Babic case)");
-  run->add_option("--out,-o", ro.out_dir, "output directory (created if missing)")->capture_default_str();
+  auto* out_option = run->add_option("--out,-o", ro.out_dir,
+                                     "output directory (created if missing; without --out: partflow-run, or "
+                                     "partflow-run-2, ... if that holds a run)");
   run->add_option("--set,-s", ro.sets, "override a key: section.key=value (repeatable)");
   run->add_option("--resume", ro.resume_dir,
                   "continue the stopped or killed run in DIR from its last checkpoint (same build and threads: "
@@ -235,7 +245,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : exit_bad_input;
   }
-  if (run->parsed()) return run_command(ro);
+  if (run->parsed()) {
+    ro.out_given = out_option->count() > 0;
+    return run_command(ro);
+  }
   if (babic->parsed()) {
     if (limit_text == "elastic") bopt.limits = {partflow::FrictionLimit::elastic};
     if (limit_text == "total") bopt.limits = {partflow::FrictionLimit::total};

@@ -163,3 +163,20 @@ TEST(Cli, EveryBadInputExitsTwoWithItsMessageAndWritesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RepeatingTheDefaultCommandNeverFails) {
+  // README's first command, twice in the same folder: the second run goes to
+  // partflow-run-2 instead of refusing (only an explicit --out is protected).
+  const auto dir = scratch("repeat");
+  std::filesystem::create_directories(dir);
+  const std::string cmd = "cd " + dir.string() + " && " + std::string(PARTFLOW_BINARY) +
+                          " run -q --set run.strain=3 --set run.warmup_strain=1 > /dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "partflow-run" / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "partflow-run-2" / "summary.json"));
+}
+
+}  // namespace
