@@ -20,8 +20,10 @@ namespace partflow {
 /// with m_eff = m/2; Campbell eqs 2.1-2.2).
 struct ViscousDashpot {
   double damping_ratio;  // zeta_n
+  /// C_n from sqrt(m_eff k), which the force driver caches per pair.
+  double coefficient_from_scale(double damping_scale) const { return 2.0 * damping_ratio * damping_scale; }
   double coefficient(double effective_mass, double stiffness) const {
-    return 2.0 * damping_ratio * std::sqrt(effective_mass * stiffness);
+    return coefficient_from_scale(std::sqrt(effective_mass * stiffness));
   }
 };
 
@@ -56,7 +58,7 @@ struct ContactLaw {
     const double k = normal.stiffness;
     const double compression = spring_form == NormalSpring::overlap ? g.overlap : g.overlap - g.onset_overlap;
     const double spring_force = f * k * compression;
-    const double cn = f * damping.coefficient(g.effective_mass, k);
+    const double cn = f * damping.coefficient_from_scale(g.damping_scale);
     double fn = spring_force - cn * g.normal_velocity;
     if (!tensile_normal_force && fn < 0.0) fn = 0.0;
     out.normal_spring_force = spring_force;
@@ -66,7 +68,7 @@ struct ContactLaw {
       out.normal_potential_energy = normal.elastic_energy(g.overlap, g.contact_diameter);
     }
     const double limit = tangential.limit == FrictionLimit::elastic ? spring_force : fn;
-    const Vec<Dim> ft = tangential.template evaluate<Measure>(g, f, k, limit, dt, spring, out);
+    const Vec<Dim> ft = tangential.template evaluate<Measure>(g, f, limit, dt, spring, out);
     out.force = fn * g.normal + ft;
     return out;
   }

@@ -26,9 +26,8 @@ struct SpringSlider {
   /// With Measure = false (steps that are not sampled) only the force and
   /// the spring are computed; the energy and power terms are left at zero.
   template <bool Measure, int Dim>
-  [[gnu::always_inline]] inline Vec<Dim> evaluate(const ContactGeometry<Dim>& g, double f, double normal_stiffness,
-                                                  double limit_force, double dt, Vec<Dim>& spring,
-                                                  ContactForce<Dim>& out) const {
+  [[gnu::always_inline]] inline Vec<Dim> evaluate(const ContactGeometry<Dim>& g, double f, double limit_force,
+                                                  double dt, Vec<Dim>& spring, ContactForce<Dim>& out) const {
     const double old_length2 = dot(spring, spring);
     spring -= dot(spring, g.normal) * g.normal;
     const double new_length2 = dot(spring, spring);
@@ -36,7 +35,7 @@ struct SpringSlider {
     spring += dt * g.tangential_velocity;
 
     const double kt = f * stiffness;
-    const double ct = 2.0 * damping_ratio * f * std::sqrt(g.effective_mass * normal_stiffness);
+    const double ct = 2.0 * damping_ratio * f * g.damping_scale;  // damping_scale = sqrt(m_eff K_n), Babic eq 6
     Vec<Dim> ft = -(kt * spring) - ct * g.tangential_velocity;
     const double ft_mag = norm(ft);
     const double cap = friction * (limit_force > 0.0 ? limit_force : 0.0);

@@ -38,11 +38,29 @@ void Simulation<Dim>::finish_setup() {
                         "smaller skin");
   update_radii();
   neighbors_.build(particles_, box_, time_);
+  cache_pair_coefficients();
   for (auto& f : particles_.force) f = Vec<Dim>{};
   for (auto& t : particles_.torque) t = Spin<Dim>{};
   // Initial forces, so that the first half kick uses F(t = 0).
   std::visit([&](const auto& law) { compute_forces(law, false); }, law_);
   gather_forces();
+}
+
+template <int Dim>
+void Simulation<Dim>::cache_pair_coefficients() {
+  // Masses never change during a run, so each listed pair's reduced mass
+  // and sqrt(m_eff k) (both dashpots) are computed once per list build
+  // instead of once per contact and step: one division and up to two
+  // square roots less per contact, with bit-identical results.
+  const std::size_t n = neighbors_.pairs();
+  pair_effective_mass_.resize(n);
+  pair_damping_scale_.resize(n);
+  const auto& m = particles_.mass;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double me = m[neighbors_.first[k]] * m[neighbors_.partner[k]] / (m[neighbors_.first[k]] + m[neighbors_.partner[k]]);
+    pair_effective_mass_[k] = me;
+    pair_damping_scale_[k] = std::sqrt(me * derived_.stiffness);
+  }
 }
 
 template <int Dim>
@@ -121,7 +139,10 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
 
 template <int Dim>
 void Simulation<Dim>::rebuild_if_needed() {
-  if (neighbors_.needs_rebuild(particles_, box_.shear_rate(), time_)) neighbors_.build(particles_, box_, time_);
+  if (neighbors_.needs_rebuild(particles_, box_.shear_rate(), time_)) {
+    neighbors_.build(particles_, box_, time_);
+    cache_pair_coefficients();
+  }
 }
 
 template <int Dim>
@@ -165,8 +186,9 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
       h.contact_start = now;
       h.onset_overlap = rsum - std::sqrt(dist2);
     }
-    ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, dist2);
+    ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, dist2, pair_effective_mass_[k]);
     g.onset_overlap = h.onset_overlap;
+    g.damping_scale = pair_damping_scale_[k];
     const ContactForce<Dim> cf = sample ? law.template evaluate<true>(g, dt, h.tangential_spring)
                                         : law.template evaluate<false>(g, dt, h.tangential_spring);
     out.on_partner = cf.force;
@@ -316,6 +338,7 @@ void Simulation<Dim>::load(CheckpointReader& r) {
   events_ = r.value<ContactEvents>();
   time_ = r.value<double>();
   step_ = r.value<std::int64_t>();
+  cache_pair_coefficients();
 }
 
 template class Simulation<2>;

@@ -58,16 +58,20 @@ struct ContactRecord {
 /// The geometry of a touching pair i, j with minimum-image separation
 /// r = x_j - x_i (|r|^2 = dist2 < (R_i + R_j)^2) and the x velocity image_vx
 /// that j's image carries: Babic eqs 1-3. onset_overlap is left to the caller.
+/// effective_mass is the pair's m_i m_j / (m_i + m_j) (cached per pair by
+/// the force driver); damping_scale is left to the caller as well.
 template <int Dim>
 inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::uint32_t i, std::uint32_t j,
-                                             const Vec<Dim>& r, double image_vx, double dist2) {
+                                             const Vec<Dim>& r, double image_vx, double dist2,
+                                             double effective_mass) {
   const double rsum = p.radius[i] + p.radius[j];
   const double dist = std::sqrt(dist2);
   ContactGeometry<Dim> g;
   g.normal = (1.0 / dist) * r;
   g.overlap = rsum - dist;
   g.onset_overlap = 0.0;
-  g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+  g.effective_mass = effective_mass;
+  g.damping_scale = 0.0;
   g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
   // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
   Vec<Dim> vj = p.velocity[j];
@@ -140,9 +144,12 @@ class Simulation {
   std::int64_t step_ = 0;
   double max_relative_overlap_ = 0.0;
   std::int64_t solidlike_age_steps_ = 0;
+  std::vector<double> pair_effective_mass_;  // per listed pair, rebuilt with the list
+  std::vector<double> pair_damping_scale_;   // sqrt(m_eff k) per listed pair
 
   void finish_setup();
   void refuse_overlapping_start() const;
+  void cache_pair_coefficients();
   void update_radii();
   void rebuild_if_needed();
   template <class Law>
