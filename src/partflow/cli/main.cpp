@@ -119,12 +119,8 @@ int run_command(RunOptions o) {
   }
   partflow::CaseResult result;
   try {
-    const double dt_strain = [&] {
-      const double m = cfg.system.density * (cfg.system.dimension == 2
-                                                  ? partflow::particle_volume<2>(cfg.system.diameter)
-                                                  : partflow::particle_volume<3>(cfg.system.diameter));
-      return partflow::derive_parameters(cfg, m).dt * cfg.shear_rate;
-    }();
+    const double dt_strain =
+        partflow::derive_parameters(cfg, partflow::mean_particle_mass(cfg)).dt * cfg.shear_rate;
     partflow::Progress progress(dt_strain, cfg.output.progress_interval * 5.0, quiet);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

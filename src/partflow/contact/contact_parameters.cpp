@@ -5,11 +5,16 @@
 
 namespace partflow {
 
+double mean_particle_mass(const RunConfig& c) {
+  const double dia = c.system.diameter;
+  return c.system.density * (c.system.dimension == 2 ? particle_volume<2>(dia) : particle_volume<3>(dia));
+}
+
 DerivedParameters derive_parameters(const RunConfig& c, double lightest_mass) {
   DerivedParameters d;
   const int dim = c.system.dimension;
   const double dia = c.system.diameter, rho = c.system.density, g = c.shear_rate;
-  d.mass = rho * (dim == 2 ? particle_volume<2>(dia) : particle_volume<3>(dia));
+  d.mass = mean_particle_mass(c);
   const double scale = rho * std::pow(dia, dim) * g * g;  // rho d^Dim gammadot^2
   switch (c.contact.stiffness_spec) {
     case StiffnessSpec::stiffness:

@@ -30,6 +30,9 @@ struct DerivedParameters {
   double total_strain = 0.0;
 };
 
+/// m of a particle of the mean diameter: rho pi d^2/4 (2D) or rho pi d^3/6 (3D).
+double mean_particle_mass(const RunConfig& c);
+
 /// Derive every coefficient; `lightest_mass` is the smallest particle mass
 /// (equal to the mean-diameter mass unless polydisperse).
 DerivedParameters derive_parameters(const RunConfig& c, double lightest_mass);

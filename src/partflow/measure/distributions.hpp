@@ -40,6 +40,9 @@ class Distributions {
     per_particle_.assign(particles, 0);
   }
 
+  /// The y bin of the velocity profile holding height y in [0, L_y).
+  static int profile_bin(double y, double ly, int bins) { return std::min(bins - 1, static_cast<int>(y / ly * bins)); }
+
   /// The instantaneous shear-band indicator: RMS deviation of the binned
   /// u_x(y) from the imposed profile, over the imposed velocity at the wall,
   /// gammadot L_y / 2. 0 for uniform shear; near 1 when the whole cell moves
@@ -48,7 +51,7 @@ class Distributions {
     std::vector<double> sum(static_cast<std::size_t>(bins), 0.0);
     std::vector<int> count(static_cast<std::size_t>(bins), 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const int b = std::min(bins - 1, static_cast<int>(p.position[i][1] / box.length(1) * bins));
+      const int b = profile_bin(p.position[i][1], box.length(1), bins);
       sum[b] += p.velocity[i][0];
       ++count[b];
     }
@@ -104,7 +107,7 @@ class Distributions {
     for (int z : per_particle_) ++contact_number_counts_[std::min(max_contact_number, z)];
     for (int b = 0; b < duration_bins; ++b) duration_counts_[b] += events.duration_histogram[b];
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const int b = std::min(bins_ - 1, static_cast<int>(p.position[i][1] / box.length(1) * bins_));
+      const int b = profile_bin(p.position[i][1], box.length(1), bins_);
       profile_sum_[b] += p.velocity[i][0];
       ++profile_count_[b];
     }

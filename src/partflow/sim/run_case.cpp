@@ -108,6 +108,9 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
           ? std::max<std::int64_t>(1, std::llround(c.output.checkpoint_strain / (c.shear_rate * d.dt)))
           : 0;
   auto last_checkpoint = std::chrono::steady_clock::now();
+  const auto checkpoint = [&] {
+    save_checkpoint(checkpoint_path(*dir), c, sim, r.series, distributions, last_sample_step);
+  };
   for (std::int64_t s = sim.steps_done() + 1; s <= d.total_steps; ++s) {
     const bool take = (s % d.sample_every == 0) || s == d.total_steps;
     sim.step(take ? &sample : nullptr);
@@ -140,16 +143,16 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
                              checkpoint_every;
     if (dir && (by_strain || by_time) && !(stop && s < d.total_steps)) {
-      save_checkpoint(checkpoint_path(*dir), c, sim, r.series, distributions, last_sample_step);
+      checkpoint();
       last_checkpoint = std::chrono::steady_clock::now();
     }
     if (stop && s < d.total_steps) {
       r.complete = false;
-      if (dir) save_checkpoint(checkpoint_path(*dir), c, sim, r.series, distributions, last_sample_step);
+      if (dir) checkpoint();
       break;
     }
   }
-  if (dir && r.complete) save_checkpoint(checkpoint_path(*dir), c, sim, r.series, distributions, last_sample_step);
+  if (dir && r.complete) checkpoint();
   if (progress && r.complete) progress(d.total_steps, d.total_steps);
   RunInfo info;
   info.steps = sim.steps_done();
@@ -194,9 +197,7 @@ CaseResult run_case(const RunConfig& config, const std::optional<std::string>& o
 std::string describe_derived(const RunConfig& c) {
   // Derived values of the mean particle; the run recomputes them with the
   // actual lightest particle, which only matters when polydisperse.
-  const DerivedParameters d = derive_parameters(c, c.system.density * (c.system.dimension == 2
-                                                                             ? particle_volume<2>(c.system.diameter)
-                                                                             : particle_volume<3>(c.system.diameter)));
+  const DerivedParameters d = derive_parameters(c, mean_particle_mass(c));
   std::ostringstream os;
   os.precision(4);
   os << "contact " << to_string(c.contact.model) << ": k = " << d.stiffness << ", K_s = " << d.tangential_stiffness

@@ -14,23 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "../bad_inputs.hpp"
+#include "run_binary.hpp"
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using Result = partflow::test_support::BinaryResult;
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(PARTFLOW_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result run(const std::string& args) { return partflow::test_support::run_binary(args); }
 
 std::filesystem::path scratch(const std::string& name) {
   // The process id keeps concurrent test runs (two checkouts) apart.
@@ -149,15 +139,10 @@ TEST(Cli, EveryBadInputExitsTwoWithItsMessageAndWritesNothing) {
     const auto out = dir / ("out" + std::to_string(k++));
     std::string args = "run case.toml --out " + out.string();
     for (const auto& s : bad.sets) args += " --set " + shell_quoted(s);
-    const std::string cmd = "cd " + dir.string() + " && " + std::string(PARTFLOW_BINARY) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string output;
-    std::array<char, 4096> buf;
-    while (std::fgets(buf.data(), buf.size(), pipe)) output += buf.data();
-    const int status = pclose(pipe);
+    const Result r = partflow::test_support::run_binary(args, "cd " + dir.string() + " &&");
     SCOPED_TRACE(args);
-    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << output;
-    for (const auto& part : bad.expected) EXPECT_NE(output.find(part), std::string::npos) << output;
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    for (const auto& part : bad.expected) EXPECT_NE(r.output.find(part), std::string::npos) << r.output;
     EXPECT_FALSE(std::filesystem::exists(out));
   }
 }

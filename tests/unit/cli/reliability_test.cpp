@@ -18,6 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "run_binary.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -30,14 +32,9 @@ fs::path fresh(const std::string& name) {
 }
 
 int run(const std::string& args, std::string* output = nullptr, const std::string& env = "") {
-  const std::string cmd = env + " " + std::string(PARTFLOW_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int status = pclose(pipe);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto r = partflow::test_support::run_binary(args, env);
+  if (output) *output = r.output;
+  return r.exit_code;
 }
 
 std::string bytes(const fs::path& p) {
