@@ -98,11 +98,7 @@ int run_command(RunOptions o) {
       return exit_bad_input;
     }
   }
-  const bool force = o.force, quiet = o.quiet;
-  const int threads = o.threads;
-  const std::string& config_path = o.config_path;
-  const auto& sets = o.sets;
-  (void)force;
+  const bool quiet = o.quiet;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) {
     std::cerr << "partflow: error: --out " << out_dir << ": cannot create the output directory (" << ec.message()
@@ -110,7 +106,7 @@ int run_command(RunOptions o) {
     return exit_bad_input;
   }
 #ifdef _OPENMP
-  if (threads > 0) omp_set_num_threads(threads);
+  if (o.threads > 0) omp_set_num_threads(o.threads);
   else if (cfg.run.threads > 0) omp_set_num_threads(cfg.run.threads);
 #endif
   if (!quiet) {
@@ -156,7 +152,7 @@ int run_command(RunOptions o) {
   std::printf("  stress ratio tau_xy/tau_yy = %.4g +- %.2g   coordination number = %.4g +- %.2g\n",
               number_or_nan(s["stress_ratio"]["mean"]), number_or_nan(s["stress_ratio"]["stderr"]),
               number_or_nan(s["coordination_number"]["mean"]), number_or_nan(s["coordination_number"]["stderr"]));
-  if (config_path.empty() && sets.empty())
+  if (o.config_path.empty() && o.sets.empty())
     std::printf("  Babic, Shen & Shen (1990) Table 2 for this case (B = 0.01, C = 0.8): tau21* = 4.58, tau11* = 6.27, "
                 "tau22* = 16.16, c = 0.850\n");
   std::printf("  outputs in %s/ (summary.json, summary.csv, timeseries.h5, config.toml)\n", out_dir.c_str());
