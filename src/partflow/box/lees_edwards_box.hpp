@@ -80,13 +80,15 @@ class LeesEdwardsBox {
     }
     // r_x is in (-2 L_x, 2 L_x) after the offset shift, the others in
     // (-L, L): two compare-and-subtract rounds bring each into [-L/2, L/2]
-    // without a rounding call (a library call on baseline x86-64).
+    // without a rounding call (a library call on baseline x86-64). Written
+    // as selects, not branches: the compiler emits masks, and the force
+    // loop does not pay a mispredicted branch per pair.
     for (int a = 0; a < Dim; ++a) {
       if (a == 1) continue;
       const double l = lengths_[a], half = 0.5 * l;
       for (int round = 0; round < 2; ++round) {
-        if (r[a] > half) r[a] -= l;
-        else if (r[a] < -half) r[a] += l;
+        r[a] -= r[a] > half ? l : 0.0;
+        r[a] += r[a] < -half ? l : 0.0;
       }
     }
   }

@@ -53,7 +53,10 @@ struct ContactLaw {
   template <bool Measure = true, int Dim>
   [[gnu::always_inline]] inline ContactForce<Dim> evaluate(const ContactGeometry<Dim>& g, double dt,
                                                            Vec<Dim>& spring) const {
-    ContactForce<Dim> out{};
+    // Only sampling steps read the energy and power fields: zeroing the
+    // whole struct on every contact cost a `rep stos` per pair.
+    ContactForce<Dim> out;
+    if constexpr (Measure) out = ContactForce<Dim>{};
     const double f = normal.factor(g.overlap, g.contact_diameter);
     const double k = normal.stiffness;
     const double compression = spring_form == NormalSpring::overlap ? g.overlap : g.overlap - g.onset_overlap;

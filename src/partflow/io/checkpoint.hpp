@@ -89,6 +89,6 @@ class CheckpointReader {
 };
 
 /// First bytes of every checkpoint; the number changes with the format.
-inline constexpr std::uint64_t checkpoint_magic = 0x31544b5043464c50ULL;  // "PLFCPKT1"
+inline constexpr std::uint64_t checkpoint_magic = 0x32544b5043464c50ULL;  // "PLFCPKT2"
 
 }  // namespace partflow

@@ -39,11 +39,8 @@ void Simulation<Dim>::finish_setup() {
   update_radii();
   neighbors_.build(particles_, box_, time_);
   cache_pair_coefficients();
-  for (auto& f : particles_.force) f = Vec<Dim>{};
-  for (auto& t : particles_.torque) t = Spin<Dim>{};
   // Initial forces, so that the first half kick uses F(t = 0).
-  std::visit([&](const auto& law) { compute_forces(law, false); }, law_);
-  gather_forces();
+  compute_forces(false);
 }
 
 template <int Dim>
@@ -86,12 +83,30 @@ void Simulation<Dim>::refuse_overlapping_start() const {
 }
 
 template <int Dim>
+void Simulation<Dim>::refresh_inverse_radii() {
+  inverse_radius_.resize(particles_.size());
+  for (std::size_t i = 0; i < particles_.size(); ++i) inverse_radius_[i] = 1.0 / particles_.radius[i];
+}
+
+template <int Dim>
+void Simulation<Dim>::compute_forces(bool sample) {
+  std::visit(
+      [&](const auto& law) {
+        if (sample) compute_forces<std::decay_t<decltype(law)>, true>(law);
+        else compute_forces<std::decay_t<decltype(law)>, false>(law);
+      },
+      law_);
+}
+
+template <int Dim>
 void Simulation<Dim>::update_radii() {
+  if (inverse_radius_.size() != particles_.size()) refresh_inverse_radii();
   if (derived_.grow_steps <= 0) return;
   // Campbell (2002) section 2: inserted at half size, grown while shearing.
   const double s = std::min(1.0, static_cast<double>(step_) / static_cast<double>(derived_.grow_steps));
   const double factor = 0.5 + 0.5 * s;
   for (std::size_t i = 0; i < particles_.size(); ++i) particles_.radius[i] = factor * particles_.final_radius[i];
+  refresh_inverse_radii();
 }
 
 template <int Dim>
@@ -121,8 +136,7 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
   for (std::size_t i = 0; i < n; ++i) box_.wrap(p.position[i], p.velocity[i]);
   update_radii();
   rebuild_if_needed();
-  std::visit([&](const auto& law) { compute_forces(law, sample != nullptr); }, law_);
-  gather_forces();
+  compute_forces(sample != nullptr);
   parallel_for(n, min_parallel_particles, [&](std::size_t i) {
     p.velocity[i] += (0.5 * dt / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (0.5 * dt / p.inertia[i]) * p.torque[i];
@@ -146,30 +160,47 @@ void Simulation<Dim>::rebuild_if_needed() {
 }
 
 template <int Dim>
-template <class Law>
-void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
+template <class Law, bool Measure>
+void Simulation<Dim>::compute_forces(const Law& law) {
   const std::size_t npairs = neighbors_.pairs();
   if (pair_forces_.size() < npairs) pair_forces_.resize(npairs + npairs / 4 + 16);
-  if (sample && pair_samples_.size() < npairs) pair_samples_.resize(npairs + npairs / 4 + 16);
-  const auto& p = particles_;
-  auto& nl = neighbors_;
+  if (Measure && pair_samples_.size() < npairs) pair_samples_.resize(npairs + npairs / 4 + 16);
+  // Everything the kernel touches is read through local pointers and a
+  // local copy of the box: through references to the containers the
+  // compiler must reload each data pointer after every store.
+  auto& p = particles_;
+  const Vec<Dim>* const position = p.position.data();
+  const Vec<Dim>* const velocity = p.velocity.data();
+  const Spin<Dim>* const spin = p.angular_velocity.data();
+  const double* const radius = p.radius.data();
+  const double* const inverse_radius = inverse_radius_.data();
+  const std::uint32_t* const first = neighbors_.first.data();
+  const std::uint32_t* const partner = neighbors_.partner.data();
+  ContactHistory<Dim>* const history = neighbors_.history.data();
+  PairForce<Dim>* const pair_force = pair_forces_.data();
+  PairSample<Dim>* const pair_sample = pair_samples_.data();
+  const double* const effective_mass = pair_effective_mass_.data();
+  const double* const damping_scale = pair_damping_scale_.data();
+  const LeesEdwardsBox<Dim> box = box_;
   const double dt = derived_.dt;
   const std::int64_t now = step_;
   struct Tally {
     ContactEvents events;
     double max_overlap = 0.0;
   };
-  const auto pair_force = [&](std::size_t k, Tally& tally) {
-    const std::uint32_t i = nl.first[k], j = nl.partner[k];
-    auto& h = nl.history[k];
-    auto& out = pair_forces_[k];
-    Vec<Dim> r = p.position[j] - p.position[i];
+  // One listed pair: its force into the pair buffer (zero when apart).
+  // Returns whether the pair touches.
+  const auto evaluate_pair = [=, &law](std::size_t k, Tally& tally) [[gnu::always_inline]] -> bool {
+    const std::uint32_t i = first[k], j = partner[k];
+    ContactHistory<Dim>& h = history[k];
+    PairForce<Dim>& out = pair_force[k];
+    Vec<Dim> r = position[j] - position[i];
     double image_vx;
-    box_.minimum_image(r, image_vx);
+    box.minimum_image(r, image_vx);
     const double dist2 = dot(r, r);
-    const double rsum = p.radius[i] + p.radius[j];
+    const double rsum = radius[i] + radius[j];
     if (dist2 >= rsum * rsum) {
-      if (h.in_contact) {
+      if (h.in_contact) [[unlikely]] {
         ++tally.events.ended;
         const std::int64_t lasted = now - h.contact_start;
         tally.events.duration_steps += lasted;
@@ -178,31 +209,59 @@ void Simulation<Dim>::compute_forces(const Law& law, bool sample) {
         h = ContactHistory<Dim>{};
       }
       out = PairForce<Dim>{};
-      if (sample) pair_samples_[k].touching = false;
-      return;
+      if constexpr (Measure) pair_sample[k].touching = false;
+      return false;
     }
     if (!h.in_contact) {
       h.in_contact = 1;
       h.contact_start = now;
       h.onset_overlap = rsum - std::sqrt(dist2);
     }
-    ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, dist2, pair_effective_mass_[k]);
+    ContactGeometry<Dim> g = contact_geometry(position, velocity, spin, radius, i, j, r, image_vx, dist2,
+                                              effective_mass[k]);
     g.onset_overlap = h.onset_overlap;
-    g.damping_scale = pair_damping_scale_[k];
-    const ContactForce<Dim> cf = sample ? law.template evaluate<true>(g, dt, h.tangential_spring)
-                                        : law.template evaluate<false>(g, dt, h.tangential_spring);
+    g.damping_scale = damping_scale[k];
+    const ContactForce<Dim> cf = law.template evaluate<Measure>(g, dt, h.tangential_spring);
     out.on_partner = cf.force;
-    out.torque_first = torque_of(p.radius[i] * g.normal, -cf.force);
-    out.torque_partner = torque_of(-p.radius[j] * g.normal, cf.force);
-    tally.max_overlap = std::max(tally.max_overlap, g.overlap * (0.25 / p.radius[i] + 0.25 / p.radius[j]));
-    if (sample) pair_samples_[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
+    out.torque_per_radius = torque_of(cf.force, g.normal);
+    // overlap / d with 1/d = (1/R_i + 1/R_j) / 4: no division per contact.
+    tally.max_overlap = std::max(tally.max_overlap, g.overlap * 0.25 * (inverse_radius[i] + inverse_radius[j]));
+    if constexpr (Measure) pair_sample[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
+    return true;
   };
-  const Tally tally = parallel_reduce<Tally>(npairs, min_parallel_pairs, pair_force, [](Tally& total, const Tally& part) {
-    total.events.ended += part.events.ended;
-    total.events.duration_steps += part.events.duration_steps;
-    for (int b = 0; b < duration_bins; ++b) total.events.duration_histogram[b] += part.events.duration_histogram[b];
-    total.max_overlap = std::max(total.max_overlap, part.max_overlap);
-  });
+  Tally tally;
+  if (npairs < min_parallel_pairs || max_threads() == 1) {
+    // One pass: each touching pair's force and torques go straight onto
+    // its two particles. Contributions arrive in increasing pair index,
+    // which is exactly the order in which gather_forces() adds them, so
+    // this path and the threaded one give bit-identical forces.
+    Vec<Dim>* const force = p.force.data();
+    Spin<Dim>* const torque = p.torque.data();
+    const std::size_t n = p.size();
+    for (std::size_t a = 0; a < n; ++a) {
+      force[a] = Vec<Dim>{};
+      torque[a] = Spin<Dim>{};
+    }
+    for (std::size_t k = 0; k < npairs; ++k) {
+      if (!evaluate_pair(k, tally)) continue;
+      const std::uint32_t i = first[k], j = partner[k];
+      const PairForce<Dim>& f = pair_force[k];
+      force[i] -= f.on_partner;
+      force[j] += f.on_partner;
+      torque[i] += radius[i] * f.torque_per_radius;
+      torque[j] += radius[j] * f.torque_per_radius;
+    }
+  } else {
+    tally = parallel_reduce<Tally>(
+        npairs, 0, [&](std::size_t k, Tally& t) { evaluate_pair(k, t); },
+        [](Tally& total, const Tally& part) {
+          total.events.ended += part.events.ended;
+          total.events.duration_steps += part.events.duration_steps;
+          for (int b = 0; b < duration_bins; ++b) total.events.duration_histogram[b] += part.events.duration_histogram[b];
+          total.max_overlap = std::max(total.max_overlap, part.max_overlap);
+        });
+    gather_forces();
+  }
   events_.ended += tally.events.ended;
   events_.duration_steps += tally.events.duration_steps;
   for (int b = 0; b < duration_bins; ++b) events_.duration_histogram[b] += tally.events.duration_histogram[b];
@@ -213,18 +272,22 @@ template <int Dim>
 void Simulation<Dim>::gather_forces() {
   auto& p = particles_;
   const auto& nl = neighbors_;
+  const PairForce<Dim>* const pair_force = pair_forces_.data();
   const std::size_t n = p.size();
   parallel_for(n, min_parallel_particles, [&](std::size_t i) {
+    // Increasing pair index: first the pairs of earlier rows in which i is
+    // the partner, then i's own row (the order of the serial pass).
     Vec<Dim> f{};
     Spin<Dim> t{};
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      f -= pair_forces_[k].on_partner;
-      t += pair_forces_[k].torque_first;
-    }
+    const double ri = p.radius[i];
     for (std::uint32_t s = nl.as_partner_start[i]; s < nl.as_partner_start[i + 1]; ++s) {
-      const std::uint32_t k = nl.as_partner[s];
-      f += pair_forces_[k].on_partner;
-      t += pair_forces_[k].torque_partner;
+      const PairForce<Dim>& pf = pair_force[nl.as_partner[s]];
+      f += pf.on_partner;
+      t += ri * pf.torque_per_radius;
+    }
+    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
+      f -= pair_force[k].on_partner;
+      t += ri * pair_force[k].torque_per_radius;
     }
     p.force[i] = f;
     p.torque[i] = t;
@@ -339,6 +402,7 @@ void Simulation<Dim>::load(CheckpointReader& r) {
   time_ = r.value<double>();
   step_ = r.value<std::int64_t>();
   cache_pair_coefficients();
+  refresh_inverse_radii();
 }
 
 template class Simulation<2>;

@@ -27,12 +27,13 @@
 
 namespace partflow {
 
-/// Per-pair force output of the force pass, consumed by the gather.
+/// Per-pair force output of the force pass, consumed by the gather. Both
+/// torques follow from one vector: the arm of i is R_i n and that of j is
+/// -R_j n, so T_i = R_i n x (-F) = R_i (F x n) and T_j = R_j (F x n).
 template <int Dim>
 struct PairForce {
-  Vec<Dim> on_partner;  // force on j; -on_partner acts on i
-  Spin<Dim> torque_first;
-  Spin<Dim> torque_partner;
+  Vec<Dim> on_partner;          // force F on j; -F acts on i
+  Spin<Dim> torque_per_radius;  // F x n: the torque on either particle is its radius times this
 };
 
 /// Bins of the contact-duration histogram: bin b holds durations of
@@ -59,12 +60,16 @@ struct ContactRecord {
 /// r = x_j - x_i (|r|^2 = dist2 < (R_i + R_j)^2) and the x velocity image_vx
 /// that j's image carries: Babic eqs 1-3. onset_overlap is left to the caller.
 /// effective_mass is the pair's m_i m_j / (m_i + m_j) (cached per pair by
-/// the force driver); damping_scale is left to the caller as well.
+/// the force driver); damping_scale is left to the caller as well. Takes
+/// the particle arrays as pointers so that the force kernel can hoist them.
 template <int Dim>
-inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::uint32_t i, std::uint32_t j,
-                                             const Vec<Dim>& r, double image_vx, double dist2,
-                                             double effective_mass) {
-  const double rsum = p.radius[i] + p.radius[j];
+[[gnu::always_inline]] inline ContactGeometry<Dim> contact_geometry(const Vec<Dim>* position, const Vec<Dim>* velocity,
+                                                                    const Spin<Dim>* spin, const double* radius,
+                                                                    std::uint32_t i, std::uint32_t j, const Vec<Dim>& r,
+                                                                    double image_vx, double dist2,
+                                                                    double effective_mass) {
+  (void)position;
+  const double rsum = radius[i] + radius[j];
   const double dist = std::sqrt(dist2);
   ContactGeometry<Dim> g;
   g.normal = (1.0 / dist) * r;
@@ -72,15 +77,23 @@ inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::ui
   g.onset_overlap = 0.0;
   g.effective_mass = effective_mass;
   g.damping_scale = 0.0;
-  g.contact_diameter = 4.0 * p.radius[i] * p.radius[j] / rsum;
+  g.contact_diameter = 4.0 * radius[i] * radius[j] / rsum;
   // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
-  Vec<Dim> vj = p.velocity[j];
+  Vec<Dim> vj = velocity[j];
   vj[0] += image_vx;
-  g.relative_velocity = (vj + cross(p.angular_velocity[j], -p.radius[j] * g.normal)) -
-                        (p.velocity[i] + cross(p.angular_velocity[i], p.radius[i] * g.normal));
+  g.relative_velocity = (vj + cross(spin[j], -radius[j] * g.normal)) -
+                        (velocity[i] + cross(spin[i], radius[i] * g.normal));
   g.normal_velocity = dot(g.relative_velocity, g.normal);
   g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
   return g;
+}
+
+template <int Dim>
+inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::uint32_t i, std::uint32_t j,
+                                             const Vec<Dim>& r, double image_vx, double dist2,
+                                             double effective_mass) {
+  return contact_geometry(p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), i, j, r,
+                          image_vx, dist2, effective_mass);
 }
 
 /// Loops shorter than these run serially (ARCHITECTURE.md: small systems).
@@ -146,14 +159,19 @@ class Simulation {
   std::int64_t solidlike_age_steps_ = 0;
   std::vector<double> pair_effective_mass_;  // per listed pair, rebuilt with the list
   std::vector<double> pair_damping_scale_;   // sqrt(m_eff k) per listed pair
+  std::vector<double> inverse_radius_;       // 1 / radius, refreshed with the radii
 
   void finish_setup();
   void refuse_overlapping_start() const;
   void cache_pair_coefficients();
   void update_radii();
   void rebuild_if_needed();
-  template <class Law>
-  void compute_forces(const Law& law, bool sample);
+  void refresh_inverse_radii();
+  /// Pair forces and the per-particle force and torque sums (serial: one
+  /// fused pass; threaded: pair buffer, then gather_forces()).
+  template <class Law, bool Measure>
+  void compute_forces(const Law& law);
+  void compute_forces(bool sample);
   void gather_forces();
 };
 
