@@ -71,7 +71,7 @@ const Simulation<Dim>& steady_state(Model model, int n) {
 template <int Dim>
 std::size_t touching(const Simulation<Dim>& sim) {
   std::size_t c = 0;
-  for (const auto& h : sim.neighbors().history) c += h.in_contact;
+  for (const auto flag : sim.neighbors().in_contact) c += flag;
   return c;
 }
 

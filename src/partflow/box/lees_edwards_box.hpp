@@ -69,28 +69,26 @@ class LeesEdwardsBox {
   void minimum_image(Vec<Dim>& r, double& image_vx) const {
     const double ly = lengths_[1];
     image_vx = 0.0;
-    if (r[1] > 0.5 * ly) {
-      r[1] -= ly;
-      r[0] -= offset_;
-      image_vx = -image_velocity();
-    } else if (r[1] < -0.5 * ly) {
-      r[1] += ly;
-      r[0] += offset_;
-      image_vx = image_velocity();
+    if (std::abs(r[1]) > 0.5 * ly) [[unlikely]] {
+      // Through the layer above or below: shifted by the Lees-Edwards
+      // offset, so r_x can be anywhere in (-2 L_x, 2 L_x).
+      const double side = r[1] > 0.0 ? 1.0 : -1.0;
+      r[1] -= side * ly;
+      r[0] -= side * offset_;
+      image_vx = -side * image_velocity();
+      r[0] = wrap_nearest(wrap_nearest(r[0], lengths_[0]), lengths_[0]);
+    } else {
+      r[0] = wrap_nearest(r[0], lengths_[0]);
     }
-    // r_x is in (-2 L_x, 2 L_x) after the offset shift, the others in
-    // (-L, L): two compare-and-subtract rounds bring each into [-L/2, L/2]
-    // without a rounding call (a library call on baseline x86-64). Written
-    // as selects, not branches: the compiler emits masks, and the force
-    // loop does not pay a mispredicted branch per pair.
-    for (int a = 0; a < Dim; ++a) {
-      if (a == 1) continue;
-      const double l = lengths_[a], half = 0.5 * l;
-      for (int round = 0; round < 2; ++round) {
-        r[a] -= r[a] > half ? l : 0.0;
-        r[a] += r[a] < -half ? l : 0.0;
-      }
-    }
+    if constexpr (Dim == 3) r[2] = wrap_nearest(r[2], lengths_[2]);
+  }
+
+  /// One periodic round: a separation in (-3L/2, 3L/2) into [-L/2, L/2],
+  /// without a rounding call (a library call on baseline x86-64).
+  static double wrap_nearest(double x, double l) {
+    if (x > 0.5 * l) return x - l;
+    if (x < -0.5 * l) return x + l;
+    return x;
   }
 
   static double wrap_periodic(double x, double l) {

@@ -4,6 +4,7 @@
 // here is virtual and nothing allocates.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <variant>
 
@@ -63,7 +64,7 @@ struct ContactLaw {
     const double spring_force = f * k * compression;
     const double cn = f * damping.coefficient_from_scale(g.damping_scale);
     double fn = spring_force - cn * g.normal_velocity;
-    if (!tensile_normal_force && fn < 0.0) fn = 0.0;
+    fn = tensile_normal_force ? fn : std::max(fn, 0.0);
     out.normal_spring_force = spring_force;
     out.normal_force = fn;
     if constexpr (Measure) {

@@ -31,7 +31,10 @@ struct SpringSlider {
     const double old_length2 = dot(spring, spring);
     spring -= dot(spring, g.normal) * g.normal;
     const double new_length2 = dot(spring, spring);
-    if (new_length2 > 0.0 && new_length2 != old_length2) spring *= std::sqrt(old_length2 / new_length2);
+    // Selects rather than branches (here and for the slider below): which
+    // way they go varies from contact to contact. x / x = 1 exactly, so an
+    // unrotated spring is left bit for bit as it was.
+    if (new_length2 > 0.0) spring *= std::sqrt(old_length2 / new_length2);
     spring += dt * g.tangential_velocity;
 
     const double kt = f * stiffness;
@@ -39,29 +42,31 @@ struct SpringSlider {
     Vec<Dim> ft = -(kt * spring) - ct * g.tangential_velocity;
     const double ft_mag = norm(ft);
     const double cap = friction * (limit_force > 0.0 ? limit_force : 0.0);
-    if (ft_mag > cap) {
-      // Sliding: the force sits at the Coulomb limit along the trial
-      // direction and the spring is reset to carry exactly that force, with
-      // no tangential damping (Babic section 2.1: "D_s = 0" while sliding).
-      ft = (ft_mag > 0.0 ? cap / ft_mag : 0.0) * ft;
-      out.sliding = true;
-      // The slider dissipates the force times the slip, the part of this
-      // step's tangential displacement that the spring did not take up.
-      // Babic eq 13 counts F_s |qdot| instead, which also includes the power
-      // that goes into the springs of sliding contacts whose limit grows;
-      // the two differ in steady state by a few percent of Gamma, and only
-      // the slip form closes the energy balance of eq 17 (docs/theory.md).
-      const double trial_length = Measure ? std::sqrt(dot(spring, spring)) : 0.0;
-      if (kt > 0.0) spring = -(1.0 / kt) * ft;
-      if constexpr (Measure) {
-        const double slip = trial_length - std::sqrt(dot(spring, spring));
-        out.friction_power = dt > 0.0 ? cap * slip / dt : 0.0;
+    const bool sliding = ft_mag > cap;  // then ft_mag > 0
+    out.sliding = sliding;
+    // Sliding: the force sits at the Coulomb limit along the trial
+    // direction and the spring is reset to carry exactly that force, with
+    // no tangential damping (Babic section 2.1: "D_s = 0" while sliding).
+    if (sliding) ft *= cap / ft_mag;
+    if constexpr (Measure) {
+      if (sliding) {
+        // The slider dissipates the force times the slip, the part of this
+        // step's tangential displacement that the spring did not take up.
+        // Babic eq 13 counts F_s |qdot| instead, which also includes the
+        // power that goes into the springs of sliding contacts whose limit
+        // grows; the two differ in steady state by a few percent of Gamma,
+        // and only the slip form closes the energy balance of eq 17
+        // (docs/theory.md).
+        const double trial_length = std::sqrt(dot(spring, spring));
+        const double reset_length = kt > 0.0 ? std::sqrt(dot(ft, ft)) / kt : 0.0;
+        out.friction_power = dt > 0.0 ? cap * (trial_length - reset_length) / dt : 0.0;
         out.friction_power_sliding_velocity = -dot(ft, g.tangential_velocity);
+      } else {
+        out.tangential_damping_power = ct * dot(g.tangential_velocity, g.tangential_velocity);
       }
-    } else {
-      out.sliding = false;
-      if constexpr (Measure) out.tangential_damping_power = ct * dot(g.tangential_velocity, g.tangential_velocity);
     }
+    // (With K_s = 0 the spring carries no force and the value stored is moot.)
+    if (sliding && kt > 0.0) spring = -(1.0 / kt) * ft;
     if constexpr (Measure) {
       out.tangential_force = norm(ft);
       out.tangential_potential_energy = 0.5 * kt * dot(spring, spring);

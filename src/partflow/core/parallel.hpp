@@ -4,6 +4,7 @@
 // was a third of the run time.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -55,6 +56,37 @@ Acc parallel_reduce(std::size_t n, std::size_t min_parallel, Body&& body, Merge&
   }
   for (const Acc& part : parts) merge(total, part);
   return total;
+}
+
+/// Split [0, n) into one contiguous chunk per thread (the same split as
+/// OpenMP's static schedule would make) and call body(begin, end, chunk)
+/// once per chunk, concurrently; chunk < max_threads(). Returns the number
+/// of chunks. With one
+/// thread, or n < min_parallel, it is one chunk run on the calling thread.
+template <class Body>
+int parallel_chunks(std::size_t n, std::size_t min_parallel, Body&& body) {
+  const int threads = n < min_parallel ? 1 : max_threads();
+  if (threads == 1) {
+    body(std::size_t{0}, n, 0);
+    return 1;
+  }
+  int used = threads;
+#pragma omp parallel num_threads(threads)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+    const int count = omp_get_num_threads();
+#else
+    const int t = 0, count = 1;
+#endif
+    const std::size_t per = n / static_cast<std::size_t>(count), extra = n % static_cast<std::size_t>(count);
+    const std::size_t ut = static_cast<std::size_t>(t);
+    const std::size_t begin = ut * per + std::min(ut, extra);
+#pragma omp master
+    used = count;
+    body(begin, begin + per + (ut < extra ? 1 : 0), t);
+  }
+  return used;
 }
 
 }  // namespace partflow

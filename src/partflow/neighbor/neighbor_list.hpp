@@ -18,18 +18,17 @@ namespace partflow {
 
 /// State a contact carries from step to step. It survives list rebuilds and
 /// boundary crossings because it is keyed by the particle pair, not by the
-/// image through which the pair touches.
+/// image through which the pair touches. Whether the pair touches is kept
+/// apart, in NeighborList::in_contact: the force pass scans that flag for
+/// every listed pair and reads this struct only for the touching ones.
 template <int Dim>
 struct ContactHistory {
   Vec<Dim> tangential_spring{};  // accumulated tangential displacement (Babic eq 5 / K_s)
   std::int64_t contact_start = 0;  // step at which the current contact began
   double onset_overlap = 0.0;      // overlap at the first step of contact (incremental normal spring)
-  // 0 or 1. Two 32-bit words rather than a bool so that the struct has no
-  // padding: checkpoints copy it byte for byte and must be deterministic.
-  std::uint32_t in_contact = 0;
-  std::uint32_t reserved = 0;
 };
-static_assert(sizeof(ContactHistory<2>) == 2 * 8 + 8 + 8 + 8 && sizeof(ContactHistory<3>) == 3 * 8 + 8 + 8 + 8,
+// Checkpoints copy it byte for byte: no padding, or they would not be deterministic.
+static_assert(sizeof(ContactHistory<2>) == 2 * 8 + 8 + 8 && sizeof(ContactHistory<3>) == 3 * 8 + 8 + 8,
               "ContactHistory must have no padding");
 
 template <int Dim>
@@ -41,6 +40,7 @@ class NeighborList {
   std::vector<std::uint32_t> first;    // i of each pair
   std::vector<std::uint32_t> partner;  // j of each pair
   std::vector<ContactHistory<Dim>> history;
+  std::vector<std::uint8_t> in_contact;  // 1 while the pair touches (history[k] is then live)
   /// Transposed index for the deterministic force gather: the pairs in
   /// which particle p is the partner j are as_partner[as_partner_start[p] ..].
   std::vector<std::uint32_t> as_partner_start;
@@ -103,19 +103,24 @@ class NeighborList {
 
     // Carry history over: both rows are sorted, so a merge finds survivors.
     std::vector<ContactHistory<Dim>> new_history(new_partner.size());
+    std::vector<std::uint8_t> new_in_contact(new_partner.size(), 0);
     if (!row_start.empty()) {
       for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t a = row_start[i];
         const std::uint32_t a_end = row_start[i + 1];
         for (std::uint32_t b = new_row_start[i]; b < new_row_start[i + 1]; ++b) {
           while (a < a_end && partner[a] < new_partner[b]) ++a;
-          if (a < a_end && partner[a] == new_partner[b]) new_history[b] = history[a];
+          if (a < a_end && partner[a] == new_partner[b] && in_contact[a]) {
+            new_history[b] = history[a];
+            new_in_contact[b] = 1;
+          }
         }
       }
     }
     row_start = std::move(new_row_start);
     partner = std::move(new_partner);
     history = std::move(new_history);
+    in_contact = std::move(new_in_contact);
     first.resize(partner.size());
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) first[k] = static_cast<std::uint32_t>(i);
@@ -137,6 +142,7 @@ class NeighborList {
     w.array(first);
     w.array(partner);
     w.array(history);
+    w.array(in_contact);
     w.array(as_partner_start);
     w.array(as_partner);
     w.value(skin);
@@ -149,6 +155,7 @@ class NeighborList {
     first = r.array<std::uint32_t>();
     partner = r.array<std::uint32_t>();
     history = r.array<ContactHistory<Dim>>();
+    in_contact = r.array<std::uint8_t>();
     as_partner_start = r.array<std::uint32_t>();
     as_partner = r.array<std::uint32_t>();
     skin = r.value<double>();

@@ -165,7 +165,7 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   const std::size_t npairs = neighbors_.pairs();
   if (pair_forces_.size() < npairs) pair_forces_.resize(npairs + npairs / 4 + 16);
   if (Measure && pair_samples_.size() < npairs) pair_samples_.resize(npairs + npairs / 4 + 16);
-  // Everything the kernel touches is read through local pointers and a
+  // Everything the kernels touch is read through local pointers and a
   // local copy of the box: through references to the containers the
   // compiler must reload each data pointer after every store.
   auto& p = particles_;
@@ -177,6 +177,7 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   const std::uint32_t* const first = neighbors_.first.data();
   const std::uint32_t* const partner = neighbors_.partner.data();
   ContactHistory<Dim>* const history = neighbors_.history.data();
+  std::uint8_t* const in_contact = neighbors_.in_contact.data();
   PairForce<Dim>* const pair_force = pair_forces_.data();
   PairSample<Dim>* const pair_sample = pair_samples_.data();
   const double* const effective_mass = pair_effective_mass_.data();
@@ -184,88 +185,98 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   const LeesEdwardsBox<Dim> box = box_;
   const double dt = derived_.dt;
   const std::int64_t now = step_;
-  struct Tally {
-    ContactEvents events;
-    double max_overlap = 0.0;
-  };
-  // One listed pair: its force into the pair buffer (zero when apart).
-  // Returns whether the pair touches.
-  const auto evaluate_pair = [=, &law](std::size_t k, Tally& tally) [[gnu::always_inline]] -> bool {
-    const std::uint32_t i = first[k], j = partner[k];
-    ContactHistory<Dim>& h = history[k];
-    PairForce<Dim>& out = pair_force[k];
-    Vec<Dim> r = position[j] - position[i];
-    double image_vx;
-    box.minimum_image(r, image_vx);
-    const double dist2 = dot(r, r);
-    const double rsum = radius[i] + radius[j];
-    if (dist2 >= rsum * rsum) {
-      if (h.in_contact) [[unlikely]] {
-        ++tally.events.ended;
-        const std::int64_t lasted = now - h.contact_start;
-        tally.events.duration_steps += lasted;
-        ++tally.events.duration_histogram[std::min<int>(duration_bins - 1,
-                                                        std::bit_width(static_cast<std::uint64_t>(lasted)))];
-        h = ContactHistory<Dim>{};
+
+  // One listed pair. Pairs apart cost only the distance test (and, rarely,
+  // closing a contact that just ended); touching pairs go through the
+  // contact law (Babic eqs 1-6). The force is left in the pair buffer, and
+  // Scatter adds it and the torques straight onto the two particles.
+  // Measured on the 3D N = 8000 benchmark (docs/performance.md): one fused
+  // pass beat a distance pass followed by a contact pass, and plain
+  // branches beat branch-free selects; the kernel is bound by instruction
+  // count, not by mispredictions.
+  Vec<Dim>* const force = p.force.data();
+  Spin<Dim>* const torque = p.torque.data();
+  const auto pair_kernel = [=, &law]<bool Scatter>(std::size_t begin, std::size_t end, ForceTally& tally) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = first[k], j = partner[k];
+      Vec<Dim> r = position[j] - position[i];
+      double image_vx;
+      box.minimum_image(r, image_vx);
+      const double dist2 = dot(r, r);
+      const double rsum = radius[i] + radius[j];
+      if (dist2 >= rsum * rsum) {
+        if (in_contact[k]) [[unlikely]] {
+          ++tally.events.ended;
+          const std::int64_t lasted = now - history[k].contact_start;
+          tally.events.duration_steps += lasted;
+          ++tally.events.duration_histogram[std::min<int>(duration_bins - 1,
+                                                          std::bit_width(static_cast<std::uint64_t>(lasted)))];
+          history[k] = ContactHistory<Dim>{};
+          in_contact[k] = 0;
+        }
+        if constexpr (!Scatter) pair_force[k] = PairForce<Dim>{};  // the gather reads every pair
+        if constexpr (Measure) pair_sample[k].touching = false;
+        continue;
       }
-      out = PairForce<Dim>{};
-      if constexpr (Measure) pair_sample[k].touching = false;
-      return false;
+      ContactHistory<Dim>& h = history[k];
+      if (!in_contact[k]) {
+        in_contact[k] = 1;
+        h = ContactHistory<Dim>{};
+        h.contact_start = now;
+        h.onset_overlap = rsum - std::sqrt(dist2);
+      }
+      ContactGeometry<Dim> g = contact_geometry(position, velocity, spin, radius, i, j, r, image_vx, dist2,
+                                                effective_mass[k]);
+      g.onset_overlap = h.onset_overlap;
+      g.damping_scale = damping_scale[k];
+      const ContactForce<Dim> cf = law.template evaluate<Measure>(g, dt, h.tangential_spring);
+      PairForce<Dim>& out = pair_force[k];
+      out.on_partner = cf.force;
+      out.torque_per_radius = torque_of(cf.force, g.normal);
+      // overlap / d with 1/d = (1/R_i + 1/R_j) / 4: no division per contact.
+      tally.max_overlap = std::max(tally.max_overlap, g.overlap * 0.25 * (inverse_radius[i] + inverse_radius[j]));
+      if constexpr (Measure) pair_sample[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
+      if constexpr (Scatter) {
+        force[i] -= out.on_partner;
+        force[j] += out.on_partner;
+        torque[i] += radius[i] * out.torque_per_radius;
+        torque[j] += radius[j] * out.torque_per_radius;
+      }
     }
-    if (!h.in_contact) {
-      h.in_contact = 1;
-      h.contact_start = now;
-      h.onset_overlap = rsum - std::sqrt(dist2);
-    }
-    ContactGeometry<Dim> g = contact_geometry(position, velocity, spin, radius, i, j, r, image_vx, dist2,
-                                              effective_mass[k]);
-    g.onset_overlap = h.onset_overlap;
-    g.damping_scale = damping_scale[k];
-    const ContactForce<Dim> cf = law.template evaluate<Measure>(g, dt, h.tangential_spring);
-    out.on_partner = cf.force;
-    out.torque_per_radius = torque_of(cf.force, g.normal);
-    // overlap / d with 1/d = (1/R_i + 1/R_j) / 4: no division per contact.
-    tally.max_overlap = std::max(tally.max_overlap, g.overlap * 0.25 * (inverse_radius[i] + inverse_radius[j]));
-    if constexpr (Measure) pair_sample[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
-    return true;
   };
-  Tally tally;
-  if (npairs < min_parallel_pairs || max_threads() == 1) {
-    // One pass: each touching pair's force and torques go straight onto
-    // its two particles. Contributions arrive in increasing pair index,
-    // which is exactly the order in which gather_forces() adds them, so
-    // this path and the threaded one give bit-identical forces.
-    Vec<Dim>* const force = p.force.data();
-    Spin<Dim>* const torque = p.torque.data();
+
+  const std::size_t threads = static_cast<std::size_t>(max_threads());
+  if (tallies_.size() < threads) tallies_.resize(threads);
+  for (auto& t : tallies_) t = ForceTally{};
+  if (npairs < min_parallel_pairs || threads == 1) {
+    // Serial: contributions arrive in increasing pair index, which is
+    // exactly the order in which gather_forces() adds them, so this path
+    // and the threaded one give bit-identical forces.
     const std::size_t n = p.size();
     for (std::size_t a = 0; a < n; ++a) {
       force[a] = Vec<Dim>{};
       torque[a] = Spin<Dim>{};
     }
-    for (std::size_t k = 0; k < npairs; ++k) {
-      if (!evaluate_pair(k, tally)) continue;
-      const std::uint32_t i = first[k], j = partner[k];
-      const PairForce<Dim>& f = pair_force[k];
-      force[i] -= f.on_partner;
-      force[j] += f.on_partner;
-      torque[i] += radius[i] * f.torque_per_radius;
-      torque[j] += radius[j] * f.torque_per_radius;
-    }
+    pair_kernel.template operator()<true>(0, npairs, tallies_[0]);
   } else {
-    tally = parallel_reduce<Tally>(
-        npairs, 0, [&](std::size_t k, Tally& t) { evaluate_pair(k, t); },
-        [](Tally& total, const Tally& part) {
-          total.events.ended += part.events.ended;
-          total.events.duration_steps += part.events.duration_steps;
-          for (int b = 0; b < duration_bins; ++b) total.events.duration_histogram[b] += part.events.duration_histogram[b];
-          total.max_overlap = std::max(total.max_overlap, part.max_overlap);
-        });
+    // Threaded: each thread takes a contiguous range of pairs into the
+    // buffer, then the gather sums per particle.
+    parallel_chunks(npairs, 0, [&](std::size_t begin, std::size_t end, int t) {
+      pair_kernel.template operator()<false>(begin, end, tallies_[static_cast<std::size_t>(t)]);
+    });
     gather_forces();
   }
-  events_.ended += tally.events.ended;
-  events_.duration_steps += tally.events.duration_steps;
-  for (int b = 0; b < duration_bins; ++b) events_.duration_histogram[b] += tally.events.duration_histogram[b];
-  max_relative_overlap_ = tally.max_overlap;
+  ForceTally total;
+  for (const ForceTally& part : tallies_) {
+    total.events.ended += part.events.ended;
+    total.events.duration_steps += part.events.duration_steps;
+    for (int b = 0; b < duration_bins; ++b) total.events.duration_histogram[b] += part.events.duration_histogram[b];
+    total.max_overlap = std::max(total.max_overlap, part.max_overlap);
+  }
+  events_.ended += total.events.ended;
+  events_.duration_steps += total.events.duration_steps;
+  for (int b = 0; b < duration_bins; ++b) events_.duration_histogram[b] += total.events.duration_histogram[b];
+  max_relative_overlap_ = total.max_overlap;
 }
 
 template <int Dim>
@@ -306,7 +317,7 @@ template <int Dim>
 std::vector<ContactRecord<Dim>> Simulation<Dim>::contacts() const {
   std::vector<ContactRecord<Dim>> out;
   for (std::size_t k = 0; k < neighbors_.pairs(); ++k) {
-    if (!neighbors_.history[k].in_contact) continue;
+    if (!neighbors_.in_contact[k]) continue;
     const std::uint32_t i = neighbors_.first[k], j = neighbors_.partner[k];
     Vec<Dim> r = particles_.position[j] - particles_.position[i];
     double vx;
@@ -371,8 +382,13 @@ void Simulation<Dim>::save(CheckpointWriter& w) const {
   w.value(box_.lengths());
   w.value(box_.lees_edwards_offset());
   neighbors_.save(w);
-  w.array(std::vector<PairForce<Dim>>(pair_forces_.begin(),
-                                      pair_forces_.begin() + static_cast<std::ptrdiff_t>(neighbors_.pairs())));
+  // Pairs apart carry zero force; the serial force pass leaves their
+  // buffer entries stale, so they are written as zeros (the bytes of a
+  // checkpoint do not depend on the thread count).
+  std::vector<PairForce<Dim>> forces(neighbors_.pairs());
+  for (std::size_t k = 0; k < forces.size(); ++k)
+    if (neighbors_.in_contact[k]) forces[k] = pair_forces_[k];
+  w.array(forces);
   w.value(events_);
   w.value(time_);
   w.value(step_);

@@ -48,6 +48,12 @@ struct ContactEvents {
   std::array<std::int64_t, duration_bins> duration_histogram{};
 };
 
+/// What the force pass counts besides forces (one per thread, merged).
+struct ForceTally {
+  ContactEvents events;
+  double max_overlap = 0.0;  // largest overlap / contact diameter
+};
+
 /// One touching pair as of the last force pass (snapshots, pictures).
 template <int Dim>
 struct ContactRecord {
@@ -160,6 +166,7 @@ class Simulation {
   std::vector<double> pair_effective_mass_;  // per listed pair, rebuilt with the list
   std::vector<double> pair_damping_scale_;   // sqrt(m_eff k) per listed pair
   std::vector<double> inverse_radius_;       // 1 / radius, refreshed with the radii
+  std::vector<ForceTally> tallies_;                   // per thread
 
   void finish_setup();
   void refuse_overlapping_start() const;

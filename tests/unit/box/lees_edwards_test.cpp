@@ -120,9 +120,10 @@ void history_survives_crossing() {
     if (middle.neighbors().pairs() == 1) {
       const auto& hm = middle.neighbors().history[0];
       const auto& ht = top.neighbors().history[0];
-      ASSERT_EQ(hm.in_contact, ht.in_contact) << "step " << s;
+      const bool touching = top.neighbors().in_contact[0] != 0;
+      ASSERT_EQ(middle.neighbors().in_contact[0], top.neighbors().in_contact[0]) << "step " << s;
       for (int a = 0; a < Dim; ++a) ASSERT_NEAR(hm.tangential_spring[a], ht.tangential_spring[a], 1e-10) << "step " << s;
-      if (crossed && ht.in_contact && norm(ht.tangential_spring) > 1e-3) spring_loaded = true;
+      if (crossed && touching && norm(ht.tangential_spring) > 1e-3) spring_loaded = true;
     }
   }
   EXPECT_TRUE(crossed);
