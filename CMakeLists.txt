@@ -37,8 +37,8 @@ add_library(partflow_core
   src/partflow/studies/babic1990.cpp)
 target_include_directories(partflow_core PUBLIC src ${CMAKE_BINARY_DIR}/generated ${TOMLPP_INCLUDE} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(partflow_core PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} PkgConfig::FFTW3)
-# -fno-math-errno: no errno branch after every sqrt (partflow never reads errno).
-target_compile_options(partflow_core PUBLIC -Wall -Wextra -fno-math-errno)
+# -fno-math-errno -fno-trapping-math: no errno branch after every sqrt (partflow never reads errno).
+target_compile_options(partflow_core PUBLIC -Wall -Wextra -fno-math-errno -fno-trapping-math)
 # toml++ is used header-only so that no shared-library version pinning is needed.
 target_compile_definitions(partflow_core PUBLIC TOML_HEADER_ONLY=1)
 if(PARTFLOW_NATIVE)

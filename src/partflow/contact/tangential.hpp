@@ -31,10 +31,11 @@ struct SpringSlider {
     const double old_length2 = dot(spring, spring);
     spring -= dot(spring, g.normal) * g.normal;
     const double new_length2 = dot(spring, spring);
-    // Selects rather than branches (here and for the slider below): which
-    // way they go varies from contact to contact. x / x = 1 exactly, so an
-    // unrotated spring is left bit for bit as it was.
-    if (new_length2 > 0.0) spring *= std::sqrt(old_length2 / new_length2);
+    // Written as selects, not branches, so that the batch loop over
+    // contacts vectorises. x / x = 1 exactly, so an unrotated spring is
+    // left bit for bit as it was.
+    const double keep_length = std::sqrt(old_length2 / (new_length2 > 0.0 ? new_length2 : 1.0));
+    spring *= new_length2 > 0.0 ? keep_length : 1.0;
     spring += dt * g.tangential_velocity;
 
     const double kt = f * stiffness;
@@ -47,7 +48,8 @@ struct SpringSlider {
     // Sliding: the force sits at the Coulomb limit along the trial
     // direction and the spring is reset to carry exactly that force, with
     // no tangential damping (Babic section 2.1: "D_s = 0" while sliding).
-    if (sliding) ft *= cap / ft_mag;
+    const double to_limit = cap / (sliding ? ft_mag : 1.0);
+    ft *= sliding ? to_limit : 1.0;
     if constexpr (Measure) {
       if (sliding) {
         // The slider dissipates the force times the slip, the part of this
@@ -66,7 +68,9 @@ struct SpringSlider {
       }
     }
     // (With K_s = 0 the spring carries no force and the value stored is moot.)
-    if (sliding && kt > 0.0) spring = -(1.0 / kt) * ft;
+    // (With K_s = 0 the spring carries no force and the value stored is moot.)
+    const Vec<Dim> reset = -(1.0 / (kt > 0.0 ? kt : 1.0)) * ft;
+    for (int a = 0; a < Dim; ++a) spring[a] = sliding ? reset[a] : spring[a];
     if constexpr (Measure) {
       out.tangential_force = norm(ft);
       out.tangential_potential_energy = 0.5 * kt * dot(spring, spring);

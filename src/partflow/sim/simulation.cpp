@@ -186,17 +186,79 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   const double dt = derived_.dt;
   const std::int64_t now = step_;
 
-  // One listed pair. Pairs apart cost only the distance test (and, rarely,
-  // closing a contact that just ended); touching pairs go through the
-  // contact law (Babic eqs 1-6). The force is left in the pair buffer, and
-  // Scatter adds it and the torques straight onto the two particles.
-  // Measured on the 3D N = 8000 benchmark (docs/performance.md): one fused
-  // pass beat a distance pass followed by a contact pass, and plain
-  // branches beat branch-free selects; the kernel is bound by instruction
-  // count, not by mispredictions.
+  // The pairs are processed in three stages per batch of touching pairs
+  // (ContactBatch, about 20 kB, stays in L1):
+  //  1. over the listed pairs, in order: minimum image and distance test;
+  //     a contact that just ended is closed (rare), a touching pair has its
+  //     inputs gathered into the batch (structure of arrays);
+  //  2. over the batch: the contact law (Babic eqs 1-6), no memory access
+  //     but the batch, a loop the compiler vectorises (omp simd);
+  //  3. over the batch: springs back into the histories, pair forces into
+  //     the buffer and, with Scatter, force and torques onto the particles.
+  // Contributions reach each particle in increasing pair index either way.
   Vec<Dim>* const force = p.force.data();
   Spin<Dim>* const torque = p.torque.data();
-  const auto pair_kernel = [=, &law]<bool Scatter>(std::size_t begin, std::size_t end, ForceTally& tally) {
+  constexpr int S = spin_components<Dim>;
+  const auto run_batch = [=, &law]<bool Scatter>(ContactBatch<Dim>& b, int count, ForceTally& tally) {
+#pragma GCC ivdep
+    for (int c = 0; c < count; ++c) {
+      Vec<Dim> r, dv, spring;
+      Spin<Dim> spin_sum;
+      for (int a = 0; a < Dim; ++a) {
+        r[a] = b.separation[a][c];
+        dv[a] = b.velocity_difference[a][c];
+        spring[a] = b.spring[a][c];
+      }
+      for (int a = 0; a < S; ++a) spin_sum[a] = b.spin_sum[a][c];
+      const double dist = std::sqrt(dot(r, r));
+      ContactGeometry<Dim> g;
+      g.normal = (1.0 / dist) * r;
+      g.overlap = b.radius_sum[c] - dist;
+      g.onset_overlap = b.onset_overlap[c];
+      g.effective_mass = b.effective_mass[c];
+      g.damping_scale = b.damping_scale[c];
+      g.contact_diameter = 1.0 / b.inverse_diameter[c];
+      // Babic eq 2: the contact points move at v_j - w_j x R_j n and
+      // v_i + w_i x R_i n, so their difference is dv - (R_i w_i + R_j w_j) x n.
+      g.relative_velocity = dv - cross(spin_sum, g.normal);
+      g.normal_velocity = dot(g.relative_velocity, g.normal);
+      g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
+      const ContactForce<Dim> cf = law.template evaluate<Measure>(g, dt, spring);
+      const Spin<Dim> t = torque_of(cf.force, g.normal);
+      for (int a = 0; a < Dim; ++a) {
+        b.spring[a][c] = spring[a];
+        b.force[a][c] = cf.force[a];
+      }
+      for (int a = 0; a < S; ++a) b.torque_per_radius[a][c] = t[a];
+      b.overlap_ratio[c] = g.overlap * b.inverse_diameter[c];
+      if constexpr (Measure) b.measured[c] = cf;
+    }
+    for (int c = 0; c < count; ++c) {
+      const std::uint32_t k = b.pair[c];
+      const std::uint32_t i = first[k], j = partner[k];
+      PairForce<Dim>& out = pair_force[k];
+      for (int a = 0; a < Dim; ++a) {
+        history[k].tangential_spring[a] = b.spring[a][c];
+        out.on_partner[a] = b.force[a][c];
+      }
+      for (int a = 0; a < S; ++a) out.torque_per_radius[a] = b.torque_per_radius[a][c];
+      tally.max_overlap = std::max(tally.max_overlap, b.overlap_ratio[c]);
+      if constexpr (Measure) {
+        Vec<Dim> r;
+        for (int a = 0; a < Dim; ++a) r[a] = b.separation[a][c];
+        pair_sample[k] = PairSample<Dim>{r, b.measured[c], now - history[k].contact_start, true};
+      }
+      if constexpr (Scatter) {
+        force[i] -= out.on_partner;
+        force[j] += out.on_partner;
+        torque[i] += radius[i] * out.torque_per_radius;
+        torque[j] += radius[j] * out.torque_per_radius;
+      }
+    }
+  };
+  const auto pair_kernel = [=, &run_batch]<bool Scatter>(std::size_t begin, std::size_t end, ContactBatch<Dim>& b,
+                                                         ForceTally& tally) {
+    int count = 0;
     for (std::size_t k = begin; k < end; ++k) {
       const std::uint32_t i = first[k], j = partner[k];
       Vec<Dim> r = position[j] - position[i];
@@ -225,28 +287,33 @@ void Simulation<Dim>::compute_forces(const Law& law) {
         h.contact_start = now;
         h.onset_overlap = rsum - std::sqrt(dist2);
       }
-      ContactGeometry<Dim> g = contact_geometry(position, velocity, spin, radius, i, j, r, image_vx, dist2,
-                                                effective_mass[k]);
-      g.onset_overlap = h.onset_overlap;
-      g.damping_scale = damping_scale[k];
-      const ContactForce<Dim> cf = law.template evaluate<Measure>(g, dt, h.tangential_spring);
-      PairForce<Dim>& out = pair_force[k];
-      out.on_partner = cf.force;
-      out.torque_per_radius = torque_of(cf.force, g.normal);
-      // overlap / d with 1/d = (1/R_i + 1/R_j) / 4: no division per contact.
-      tally.max_overlap = std::max(tally.max_overlap, g.overlap * 0.25 * (inverse_radius[i] + inverse_radius[j]));
-      if constexpr (Measure) pair_sample[k] = PairSample<Dim>{r, cf, now - h.contact_start, true};
-      if constexpr (Scatter) {
-        force[i] -= out.on_partner;
-        force[j] += out.on_partner;
-        torque[i] += radius[i] * out.torque_per_radius;
-        torque[j] += radius[j] * out.torque_per_radius;
+      Vec<Dim> dv = velocity[j] - velocity[i];
+      dv[0] += image_vx;
+      const Spin<Dim> spin_sum = radius[i] * spin[i] + radius[j] * spin[j];
+      b.pair[count] = static_cast<std::uint32_t>(k);
+      for (int a = 0; a < Dim; ++a) {
+        b.separation[a][count] = r[a];
+        b.velocity_difference[a][count] = dv[a];
+        b.spring[a][count] = h.tangential_spring[a];
+      }
+      for (int a = 0; a < S; ++a) b.spin_sum[a][count] = spin_sum[a];
+      b.radius_sum[count] = rsum;
+      // 1/d = (1/R_i + 1/R_j) / 4 with d = 4 R_i R_j / (R_i + R_j): no division per contact.
+      b.inverse_diameter[count] = 0.25 * (inverse_radius[i] + inverse_radius[j]);
+      b.onset_overlap[count] = h.onset_overlap;
+      b.effective_mass[count] = effective_mass[k];
+      b.damping_scale[count] = damping_scale[k];
+      if (++count == ContactBatch<Dim>::capacity) {
+        run_batch.template operator()<Scatter>(b, count, tally);
+        count = 0;
       }
     }
+    if (count > 0) run_batch.template operator()<Scatter>(b, count, tally);
   };
 
   const std::size_t threads = static_cast<std::size_t>(max_threads());
   if (tallies_.size() < threads) tallies_.resize(threads);
+  if (batches_.size() < threads) batches_.resize(threads);
   for (auto& t : tallies_) t = ForceTally{};
   if (npairs < min_parallel_pairs || threads == 1) {
     // Serial: contributions arrive in increasing pair index, which is
@@ -257,12 +324,13 @@ void Simulation<Dim>::compute_forces(const Law& law) {
       force[a] = Vec<Dim>{};
       torque[a] = Spin<Dim>{};
     }
-    pair_kernel.template operator()<true>(0, npairs, tallies_[0]);
+    pair_kernel.template operator()<true>(0, npairs, batches_[0], tallies_[0]);
   } else {
     // Threaded: each thread takes a contiguous range of pairs into the
     // buffer, then the gather sums per particle.
     parallel_chunks(npairs, 0, [&](std::size_t begin, std::size_t end, int t) {
-      pair_kernel.template operator()<false>(begin, end, tallies_[static_cast<std::size_t>(t)]);
+      pair_kernel.template operator()<false>(begin, end, batches_[static_cast<std::size_t>(t)],
+                                             tallies_[static_cast<std::size_t>(t)]);
     });
     gather_forces();
   }

@@ -54,6 +54,29 @@ struct ForceTally {
   double max_overlap = 0.0;  // largest overlap / contact diameter
 };
 
+/// Inputs and outputs of up to `capacity` touching pairs in structure-of-
+/// arrays form, so that the contact-law loop over them vectorises
+/// (Simulation::compute_forces).
+template <int Dim>
+struct ContactBatch {
+  static constexpr int capacity = 64;
+  static constexpr int spin = spin_components<Dim>;
+  std::uint32_t pair[capacity];
+  alignas(64) double separation[Dim][capacity];           // x_j - x_i, minimum image
+  alignas(64) double velocity_difference[Dim][capacity];  // v_j (+ image velocity) - v_i
+  alignas(64) double spin_sum[spin][capacity];            // R_i w_i + R_j w_j
+  alignas(64) double spring[Dim][capacity];               // tangential spring, in and out
+  alignas(64) double radius_sum[capacity];
+  alignas(64) double inverse_diameter[capacity];
+  alignas(64) double onset_overlap[capacity];
+  alignas(64) double effective_mass[capacity];
+  alignas(64) double damping_scale[capacity];
+  alignas(64) double force[Dim][capacity];  // on j
+  alignas(64) double torque_per_radius[spin][capacity];
+  alignas(64) double overlap_ratio[capacity];  // overlap / contact diameter
+  ContactForce<Dim> measured[capacity];        // sampling steps only
+};
+
 /// One touching pair as of the last force pass (snapshots, pictures).
 template <int Dim>
 struct ContactRecord {
@@ -167,6 +190,7 @@ class Simulation {
   std::vector<double> pair_damping_scale_;   // sqrt(m_eff k) per listed pair
   std::vector<double> inverse_radius_;       // 1 / radius, refreshed with the radii
   std::vector<ForceTally> tallies_;                   // per thread
+  std::vector<ContactBatch<Dim>> batches_;            // per thread
 
   void finish_setup();
   void refuse_overlapping_start() const;
