@@ -5,27 +5,8 @@
 
 #include <array>
 #include <cmath>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace partflow {
-
-/// x > y ? if_greater : otherwise, without a branch. For the force
-/// kernels, where which way such a test goes changes from pair to pair: a
-/// mispredicted branch costs more than evaluating both sides, and it stops
-/// the processor from overlapping the square-root and division chains of
-/// successive contacts. Compilers turn a plain ?: on doubles back into a
-/// branch when one side is an arithmetic expression, so on x86-64 the
-/// compare-and-mask is spelled out with SSE2 (part of the baseline ABI).
-inline double where_greater(double x, double y, double if_greater, double otherwise) {
-#if defined(__SSE2__)
-  const __m128d mask = _mm_cmpgt_sd(_mm_set_sd(x), _mm_set_sd(y));
-  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(mask, _mm_set_sd(if_greater)), _mm_andnot_pd(mask, _mm_set_sd(otherwise))));
-#else
-  return x > y ? if_greater : otherwise;
-#endif
-}
 
 /// A fixed-size Cartesian vector. Dim = 2 for disks, 3 for spheres.
 template <int Dim>

@@ -1,10 +1,14 @@
 #include "partflow/sim/simulation.hpp"
 
-#include "partflow/core/parallel.hpp"
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
+
+#include "partflow/core/parallel.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace partflow {
 
@@ -34,7 +38,8 @@ void Simulation<Dim>::finish_setup() {
     if (box_.length(a) < 2.0 * range)
       throw ConfigError(config_.source + ": system: the cell side L_" + std::string(1, "xyz"[a]) + " = " +
                         std::to_string(box_.length(a)) + " is shorter than twice the interaction range " +
-                        std::to_string(range) + " (largest diameter + neighbor.skin); use more particles or a "
+                        std::to_string(range) +
+                        " (largest diameter + neighbor.skin); use more particles or a "
                         "smaller skin");
   update_radii();
   neighbors_.build(particles_, box_, time_);
@@ -54,7 +59,8 @@ void Simulation<Dim>::cache_pair_coefficients() {
   pair_damping_scale_.resize(n);
   const auto& m = particles_.mass;
   for (std::size_t k = 0; k < n; ++k) {
-    const double me = m[neighbors_.first[k]] * m[neighbors_.partner[k]] / (m[neighbors_.first[k]] + m[neighbors_.partner[k]]);
+    const double me =
+        m[neighbors_.first[k]] * m[neighbors_.partner[k]] / (m[neighbors_.first[k]] + m[neighbors_.partner[k]]);
     pair_effective_mass_[k] = me;
     pair_damping_scale_[k] = std::sqrt(me * derived_.stiffness);
   }
@@ -92,8 +98,10 @@ template <int Dim>
 void Simulation<Dim>::compute_forces(bool sample) {
   std::visit(
       [&](const auto& law) {
-        if (sample) compute_forces<std::decay_t<decltype(law)>, true>(law);
-        else compute_forces<std::decay_t<decltype(law)>, false>(law);
+        if (sample)
+          compute_forces<std::decay_t<decltype(law)>, true>(law);
+        else
+          compute_forces<std::decay_t<decltype(law)>, false>(law);
       },
       law_);
 }
@@ -165,174 +173,81 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   const std::size_t npairs = neighbors_.pairs();
   if (pair_forces_.size() < npairs) pair_forces_.resize(npairs + npairs / 4 + 16);
   if (Measure && pair_samples_.size() < npairs) pair_samples_.resize(npairs + npairs / 4 + 16);
-  // Everything the kernels touch is read through local pointers and a
-  // local copy of the box: through references to the containers the
-  // compiler must reload each data pointer after every store.
   auto& p = particles_;
-  const Vec<Dim>* const position = p.position.data();
-  const Vec<Dim>* const velocity = p.velocity.data();
-  const Spin<Dim>* const spin = p.angular_velocity.data();
-  const double* const radius = p.radius.data();
-  const double* const inverse_radius = inverse_radius_.data();
-  const std::uint32_t* const first = neighbors_.first.data();
-  const std::uint32_t* const partner = neighbors_.partner.data();
-  ContactHistory<Dim>* const history = neighbors_.history.data();
-  std::uint8_t* const in_contact = neighbors_.in_contact.data();
-  PairForce<Dim>* const pair_force = pair_forces_.data();
-  PairSample<Dim>* const pair_sample = pair_samples_.data();
-  const double* const effective_mass = pair_effective_mass_.data();
-  const double* const damping_scale = pair_damping_scale_.data();
-  const LeesEdwardsBox<Dim> box = box_;
-  const double dt = derived_.dt;
-  const std::int64_t now = step_;
+  PairKernelArrays<Dim> arrays;
+  arrays.position = p.position.data();
+  arrays.velocity = p.velocity.data();
+  arrays.spin = p.angular_velocity.data();
+  arrays.radius = p.radius.data();
+  arrays.inverse_radius = inverse_radius_.data();
+  arrays.force = p.force.data();
+  arrays.torque = p.torque.data();
+  arrays.first = neighbors_.first.data();
+  arrays.partner = neighbors_.partner.data();
+  arrays.history = neighbors_.history.data();
+  arrays.in_contact = neighbors_.in_contact.data();
+  arrays.pair_force = pair_forces_.data();
+  arrays.pair_sample = pair_samples_.data();
+  arrays.effective_mass = pair_effective_mass_.data();
+  arrays.damping_scale = pair_damping_scale_.data();
+  arrays.box = box_;
+  arrays.dt = derived_.dt;
+  arrays.now = step_;
 
-  // The pairs are processed in three stages per batch of touching pairs
-  // (ContactBatch, about 20 kB, stays in L1):
-  //  1. over the listed pairs, in order: minimum image and distance test;
-  //     a contact that just ended is closed (rare), a touching pair has its
-  //     inputs gathered into the batch (structure of arrays);
-  //  2. over the batch: the contact law (Babic eqs 1-6), no memory access
-  //     but the batch, a loop the compiler vectorises (omp simd);
-  //  3. over the batch: springs back into the histories, pair forces into
-  //     the buffer and, with Scatter, force and torques onto the particles.
-  // Contributions reach each particle in increasing pair index either way.
-  Vec<Dim>* const force = p.force.data();
-  Spin<Dim>* const torque = p.torque.data();
-  constexpr int S = spin_components<Dim>;
-  const auto run_batch = [=, &law]<bool Scatter>(ContactBatch<Dim>& b, int count, ForceTally& tally) {
-#pragma GCC ivdep
-    for (int c = 0; c < count; ++c) {
-      Vec<Dim> r, dv, spring;
-      Spin<Dim> spin_sum;
-      for (int a = 0; a < Dim; ++a) {
-        r[a] = b.separation[a][c];
-        dv[a] = b.velocity_difference[a][c];
-        spring[a] = b.spring[a][c];
-      }
-      for (int a = 0; a < S; ++a) spin_sum[a] = b.spin_sum[a][c];
-      const double dist = std::sqrt(dot(r, r));
-      ContactGeometry<Dim> g;
-      g.normal = (1.0 / dist) * r;
-      g.overlap = b.radius_sum[c] - dist;
-      g.onset_overlap = b.onset_overlap[c];
-      g.effective_mass = b.effective_mass[c];
-      g.damping_scale = b.damping_scale[c];
-      g.contact_diameter = 1.0 / b.inverse_diameter[c];
-      // Babic eq 2: the contact points move at v_j - w_j x R_j n and
-      // v_i + w_i x R_i n, so their difference is dv - (R_i w_i + R_j w_j) x n.
-      g.relative_velocity = dv - cross(spin_sum, g.normal);
-      g.normal_velocity = dot(g.relative_velocity, g.normal);
-      g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
-      const ContactForce<Dim> cf = law.template evaluate<Measure>(g, dt, spring);
-      const Spin<Dim> t = torque_of(cf.force, g.normal);
-      for (int a = 0; a < Dim; ++a) {
-        b.spring[a][c] = spring[a];
-        b.force[a][c] = cf.force[a];
-      }
-      for (int a = 0; a < S; ++a) b.torque_per_radius[a][c] = t[a];
-      b.overlap_ratio[c] = g.overlap * b.inverse_diameter[c];
-      if constexpr (Measure) b.measured[c] = cf;
-    }
-    for (int c = 0; c < count; ++c) {
-      const std::uint32_t k = b.pair[c];
-      const std::uint32_t i = first[k], j = partner[k];
-      PairForce<Dim>& out = pair_force[k];
-      for (int a = 0; a < Dim; ++a) {
-        history[k].tangential_spring[a] = b.spring[a][c];
-        out.on_partner[a] = b.force[a][c];
-      }
-      for (int a = 0; a < S; ++a) out.torque_per_radius[a] = b.torque_per_radius[a][c];
-      tally.max_overlap = std::max(tally.max_overlap, b.overlap_ratio[c]);
-      if constexpr (Measure) {
-        Vec<Dim> r;
-        for (int a = 0; a < Dim; ++a) r[a] = b.separation[a][c];
-        pair_sample[k] = PairSample<Dim>{r, b.measured[c], now - history[k].contact_start, true};
-      }
-      if constexpr (Scatter) {
-        force[i] -= out.on_partner;
-        force[j] += out.on_partner;
-        torque[i] += radius[i] * out.torque_per_radius;
-        torque[j] += radius[j] * out.torque_per_radius;
-      }
-    }
-  };
-  const auto pair_kernel = [=, &run_batch]<bool Scatter>(std::size_t begin, std::size_t end, ContactBatch<Dim>& b,
-                                                         ForceTally& tally) {
-    int count = 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t i = first[k], j = partner[k];
-      Vec<Dim> r = position[j] - position[i];
-      double image_vx;
-      box.minimum_image(r, image_vx);
-      const double dist2 = dot(r, r);
-      const double rsum = radius[i] + radius[j];
-      if (dist2 >= rsum * rsum) {
-        if (in_contact[k]) [[unlikely]] {
-          ++tally.events.ended;
-          const std::int64_t lasted = now - history[k].contact_start;
-          tally.events.duration_steps += lasted;
-          ++tally.events.duration_histogram[std::min<int>(duration_bins - 1,
-                                                          std::bit_width(static_cast<std::uint64_t>(lasted)))];
-          history[k] = ContactHistory<Dim>{};
-          in_contact[k] = 0;
-        }
-        if constexpr (!Scatter) pair_force[k] = PairForce<Dim>{};  // the gather reads every pair
-        if constexpr (Measure) pair_sample[k].touching = false;
-        continue;
-      }
-      ContactHistory<Dim>& h = history[k];
-      if (!in_contact[k]) {
-        in_contact[k] = 1;
-        h = ContactHistory<Dim>{};
-        h.contact_start = now;
-        h.onset_overlap = rsum - std::sqrt(dist2);
-      }
-      Vec<Dim> dv = velocity[j] - velocity[i];
-      dv[0] += image_vx;
-      const Spin<Dim> spin_sum = radius[i] * spin[i] + radius[j] * spin[j];
-      b.pair[count] = static_cast<std::uint32_t>(k);
-      for (int a = 0; a < Dim; ++a) {
-        b.separation[a][count] = r[a];
-        b.velocity_difference[a][count] = dv[a];
-        b.spring[a][count] = h.tangential_spring[a];
-      }
-      for (int a = 0; a < S; ++a) b.spin_sum[a][count] = spin_sum[a];
-      b.radius_sum[count] = rsum;
-      // 1/d = (1/R_i + 1/R_j) / 4 with d = 4 R_i R_j / (R_i + R_j): no division per contact.
-      b.inverse_diameter[count] = 0.25 * (inverse_radius[i] + inverse_radius[j]);
-      b.onset_overlap[count] = h.onset_overlap;
-      b.effective_mass[count] = effective_mass[k];
-      b.damping_scale[count] = damping_scale[k];
-      if (++count == ContactBatch<Dim>::capacity) {
-        run_batch.template operator()<Scatter>(b, count, tally);
-        count = 0;
-      }
-    }
-    if (count > 0) run_batch.template operator()<Scatter>(b, count, tally);
-  };
-
-  const std::size_t threads = static_cast<std::size_t>(max_threads());
+  const std::size_t n = p.size();
+  const std::size_t threads = npairs < min_parallel_pairs ? 1 : static_cast<std::size_t>(max_threads());
   if (tallies_.size() < threads) tallies_.resize(threads);
   if (batches_.size() < threads) batches_.resize(threads);
   for (auto& t : tallies_) t = ForceTally{};
-  if (npairs < min_parallel_pairs || threads == 1) {
-    // Serial: contributions arrive in increasing pair index, which is
-    // exactly the order in which gather_forces() adds them, so this path
-    // and the threaded one give bit-identical forces.
-    const std::size_t n = p.size();
-    for (std::size_t a = 0; a < n; ++a) {
-      force[a] = Vec<Dim>{};
-      torque[a] = Spin<Dim>{};
-    }
-    pair_kernel.template operator()<true>(0, npairs, batches_[0], tallies_[0]);
+  if (threads == 1) {
+    for (auto& f : p.force) f = Vec<Dim>{};
+    for (auto& t : p.torque) t = Spin<Dim>{};
+    process_pairs<Measure>(arrays, law, 0, npairs, static_cast<std::uint32_t>(n), batches_[0], tallies_[0]);
   } else {
-    // Threaded: each thread takes a contiguous range of pairs into the
-    // buffer, then the gather sums per particle.
-    parallel_chunks(npairs, 0, [&](std::size_t begin, std::size_t end, int t) {
-      pair_kernel.template operator()<false>(begin, end, batches_[static_cast<std::size_t>(t)],
-                                             tallies_[static_cast<std::size_t>(t)]);
-    });
-    gather_forces();
+    // Each thread owns a contiguous range of particles, chosen so that
+    // their rows hold about equal numbers of pairs. It evaluates the pairs
+    // of its rows (so each history has one writer) and adds their forces to
+    // its own particles directly; a partner owned by a later thread gets
+    // the force from the pair buffer after a barrier. Sums are therefore
+    // in a fixed order for a given thread count: runs are reproducible,
+    // but a different thread count adds in a different order
+    // (docs/reliability.md).
+    const auto& row_start = neighbors_.row_start;
+    const auto& as_partner_start = neighbors_.as_partner_start;
+    const auto& as_partner = neighbors_.as_partner;
+    const std::uint8_t* const in_contact = neighbors_.in_contact.data();
+    const PairForce<Dim>* const pair_force = pair_forces_.data();
+#pragma omp parallel num_threads(static_cast<int>(threads))
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t count = static_cast<std::size_t>(omp_get_num_threads());
+      const auto owned_begin = [&](std::size_t part) -> std::size_t {
+        if (part >= count) return n;
+        const auto target = static_cast<std::uint32_t>(npairs * part / count);
+        return static_cast<std::size_t>(std::lower_bound(row_start.begin(), row_start.begin() + static_cast<std::ptrdiff_t>(n), target) -
+                                        row_start.begin());
+      };
+      const std::size_t lo = owned_begin(t), hi = owned_begin(t + 1);
+      for (std::size_t i = lo; i < hi; ++i) {
+        p.force[i] = Vec<Dim>{};
+        p.torque[i] = Spin<Dim>{};
+      }
+      process_pairs<Measure>(arrays, law, row_start[lo], row_start[hi], static_cast<std::uint32_t>(hi), batches_[t],
+                             tallies_[t]);
+#pragma omp barrier
+      // Pairs from earlier threads' rows in which an owned particle is the partner.
+      const std::uint32_t own_first_pair = row_start[lo];
+      for (std::size_t j = lo; j < hi; ++j) {
+        const double rj = p.radius[j];
+        for (std::uint32_t s = as_partner_start[j]; s < as_partner_start[j + 1]; ++s) {
+          const std::uint32_t k = as_partner[s];
+          if (k >= own_first_pair) break;  // sorted: the rest are this thread's own rows
+          if (!in_contact[k]) continue;
+          p.force[j] += pair_force[k].on_partner;
+          p.torque[j] += rj * pair_force[k].torque_per_radius;
+        }
+      }
+    }
   }
   ForceTally total;
   for (const ForceTally& part : tallies_) {
@@ -345,32 +260,6 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   events_.duration_steps += total.events.duration_steps;
   for (int b = 0; b < duration_bins; ++b) events_.duration_histogram[b] += total.events.duration_histogram[b];
   max_relative_overlap_ = total.max_overlap;
-}
-
-template <int Dim>
-void Simulation<Dim>::gather_forces() {
-  auto& p = particles_;
-  const auto& nl = neighbors_;
-  const PairForce<Dim>* const pair_force = pair_forces_.data();
-  const std::size_t n = p.size();
-  parallel_for(n, min_parallel_particles, [&](std::size_t i) {
-    // Increasing pair index: first the pairs of earlier rows in which i is
-    // the partner, then i's own row (the order of the serial pass).
-    Vec<Dim> f{};
-    Spin<Dim> t{};
-    const double ri = p.radius[i];
-    for (std::uint32_t s = nl.as_partner_start[i]; s < nl.as_partner_start[i + 1]; ++s) {
-      const PairForce<Dim>& pf = pair_force[nl.as_partner[s]];
-      f += pf.on_partner;
-      t += ri * pf.torque_per_radius;
-    }
-    for (std::uint32_t k = nl.row_start[i]; k < nl.row_start[i + 1]; ++k) {
-      f -= pair_force[k].on_partner;
-      t += ri * pair_force[k].torque_per_radius;
-    }
-    p.force[i] = f;
-    p.torque[i] = t;
-  });
 }
 
 template <int Dim>

@@ -24,58 +24,9 @@
 #include "partflow/measure/observables.hpp"
 #include "partflow/neighbor/neighbor_list.hpp"
 #include "partflow/particles/particle_data.hpp"
+#include "partflow/sim/pair_kernel.hpp"
 
 namespace partflow {
-
-/// Per-pair force output of the force pass, consumed by the gather. Both
-/// torques follow from one vector: the arm of i is R_i n and that of j is
-/// -R_j n, so T_i = R_i n x (-F) = R_i (F x n) and T_j = R_j (F x n).
-template <int Dim>
-struct PairForce {
-  Vec<Dim> on_partner;          // force F on j; -F acts on i
-  Spin<Dim> torque_per_radius;  // F x n: the torque on either particle is its radius times this
-};
-
-/// Bins of the contact-duration histogram: bin b holds durations of
-/// 2^(b-1) <= steps < 2^b (bin 0: zero steps).
-inline constexpr int duration_bins = 40;
-
-/// Contact-end events since the last sample. Counted in integers so that
-/// the parallel reduction is exact and thread-count independent.
-struct ContactEvents {
-  std::int64_t ended = 0;           // contacts that ended
-  std::int64_t duration_steps = 0;  // summed durations of those contacts, in steps
-  std::array<std::int64_t, duration_bins> duration_histogram{};
-};
-
-/// What the force pass counts besides forces (one per thread, merged).
-struct ForceTally {
-  ContactEvents events;
-  double max_overlap = 0.0;  // largest overlap / contact diameter
-};
-
-/// Inputs and outputs of up to `capacity` touching pairs in structure-of-
-/// arrays form, so that the contact-law loop over them vectorises
-/// (Simulation::compute_forces).
-template <int Dim>
-struct ContactBatch {
-  static constexpr int capacity = 64;
-  static constexpr int spin = spin_components<Dim>;
-  std::uint32_t pair[capacity];
-  alignas(64) double separation[Dim][capacity];           // x_j - x_i, minimum image
-  alignas(64) double velocity_difference[Dim][capacity];  // v_j (+ image velocity) - v_i
-  alignas(64) double spin_sum[spin][capacity];            // R_i w_i + R_j w_j
-  alignas(64) double spring[Dim][capacity];               // tangential spring, in and out
-  alignas(64) double radius_sum[capacity];
-  alignas(64) double inverse_diameter[capacity];
-  alignas(64) double onset_overlap[capacity];
-  alignas(64) double effective_mass[capacity];
-  alignas(64) double damping_scale[capacity];
-  alignas(64) double force[Dim][capacity];  // on j
-  alignas(64) double torque_per_radius[spin][capacity];
-  alignas(64) double overlap_ratio[capacity];  // overlap / contact diameter
-  ContactForce<Dim> measured[capacity];        // sampling steps only
-};
 
 /// One touching pair as of the last force pass (snapshots, pictures).
 template <int Dim>
@@ -110,8 +61,8 @@ template <int Dim>
   // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
   Vec<Dim> vj = velocity[j];
   vj[0] += image_vx;
-  g.relative_velocity = (vj + cross(spin[j], -radius[j] * g.normal)) -
-                        (velocity[i] + cross(spin[i], radius[i] * g.normal));
+  g.relative_velocity =
+      (vj + cross(spin[j], -radius[j] * g.normal)) - (velocity[i] + cross(spin[i], radius[i] * g.normal));
   g.normal_velocity = dot(g.relative_velocity, g.normal);
   g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
   return g;
@@ -119,8 +70,7 @@ template <int Dim>
 
 template <int Dim>
 inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::uint32_t i, std::uint32_t j,
-                                             const Vec<Dim>& r, double image_vx, double dist2,
-                                             double effective_mass) {
+                                             const Vec<Dim>& r, double image_vx, double dist2, double effective_mass) {
   return contact_geometry(p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), i, j, r,
                           image_vx, dist2, effective_mass);
 }
@@ -189,8 +139,8 @@ class Simulation {
   std::vector<double> pair_effective_mass_;  // per listed pair, rebuilt with the list
   std::vector<double> pair_damping_scale_;   // sqrt(m_eff k) per listed pair
   std::vector<double> inverse_radius_;       // 1 / radius, refreshed with the radii
-  std::vector<ForceTally> tallies_;                   // per thread
-  std::vector<ContactBatch<Dim>> batches_;            // per thread
+  std::vector<ForceTally> tallies_;          // per thread
+  std::vector<ContactBatch<Dim>> batches_;   // per thread
 
   void finish_setup();
   void refuse_overlapping_start() const;
@@ -198,12 +148,10 @@ class Simulation {
   void update_radii();
   void rebuild_if_needed();
   void refresh_inverse_radii();
-  /// Pair forces and the per-particle force and torque sums (serial: one
-  /// fused pass; threaded: pair buffer, then gather_forces()).
+  /// Pair forces and the per-particle force and torque sums.
   template <class Law, bool Measure>
   void compute_forces(const Law& law);
   void compute_forces(bool sample);
-  void gather_forces();
 };
 
 /// Place particles and set velocities as the configuration asks
