@@ -15,8 +15,16 @@ apt_need() {
   local sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   # Wait for a concurrent apt/dpkg (up to 15 min) instead of failing.
-  $sudo apt-get -o DPkg::Lock::Timeout=900 update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get -o DPkg::Lock::Timeout=900 install -y -qq --no-install-recommends "${missing[@]}"
+  local log
+  log=$(mktemp)
+  # dpkg's progress goes to a log, shown only if the install fails.
+  if ! { $sudo apt-get -o DPkg::Lock::Timeout=900 update -qq &&
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get -o DPkg::Lock::Timeout=900 install -y -qq --no-install-recommends "${missing[@]}"; } >"$log" 2>&1; then
+    tail -30 "$log" >&2
+    echo "bench: apt-get failed (log: $log)" >&2
+    return 1
+  fi
+  rm -f "$log"
 }
 
 # ensure_build: configure and build partflow + benchmarks into build-bench (Release, portable flags).

@@ -92,6 +92,15 @@ class LeesEdwardsBox {
   }
 
   static double wrap_periodic(double x, double l) {
+    // A particle leaves the cell by less than one length per step: a
+    // compare and one subtraction (the same bits as the general formula
+    // below) instead of a floor, which is a library call on baseline x86-64.
+    if (x >= 0.0 && x < l) return x;
+    if (x >= l && x < 2.0 * l) return x - l;
+    if (x < 0.0 && x >= -l) {
+      x += l;
+      return x >= l ? x - l : x;  // x + l can round up to l for tiny |x|
+    }
     x -= l * std::floor(x / l);
     if (x >= l) x -= l;  // guards the round-off case floor(x/l) = 0 with x == l
     return x;

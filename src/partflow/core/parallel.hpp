@@ -12,6 +12,10 @@
 
 namespace partflow {
 
+/// Loops shorter than these run serially (ARCHITECTURE.md: small systems).
+inline constexpr std::size_t min_parallel_particles = 2048;
+inline constexpr std::size_t min_parallel_pairs = 8192;
+
 inline int max_threads() {
 #ifdef _OPENMP
   return omp_get_max_threads();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "partflow/box/lees_edwards_box.hpp"
+#include "partflow/core/parallel.hpp"
 #include "partflow/core/vec.hpp"
 #include "partflow/io/checkpoint.hpp"
 #include "partflow/particles/particle_data.hpp"
@@ -77,29 +78,48 @@ class NeighborList {
     range_ = list_range(p, skin);
     build_cells(p, box);
 
-    std::vector<std::uint32_t> new_row_start(n + 1, 0);
-    std::vector<std::uint32_t> new_partner;
-    new_partner.reserve(partner.size() + n);
-    std::uint32_t cells_seen[27];
-    for (std::size_t i = 0; i < n; ++i) {
-      new_row_start[i] = static_cast<std::uint32_t>(new_partner.size());
-      const int ncells = neighbor_cells(p.position[i], box, cells_seen);
-      const std::size_t row_begin = new_partner.size();
-      for (int c = 0; c < ncells; ++c) {
-        const std::uint32_t cell = cells_seen[c];
-        for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-          const std::uint32_t j = cell_particles_[s];
-          if (j <= i) continue;
-          Vec<Dim> r = p.position[j] - p.position[i];
-          double image_vx;
-          box.minimum_image(r, image_vx);
-          const double reach = p.final_radius[i] + p.final_radius[j] + skin;
-          if (dot(r, r) < reach * reach) new_partner.push_back(j);
+    // Rows are independent: each thread collects the rows of a contiguous
+    // range of particles, and the ranges are concatenated in order, so the
+    // list does not depend on the thread count.
+    const int threads = n < min_parallel_particles ? 1 : max_threads();
+    if (row_parts_.size() < static_cast<std::size_t>(threads)) row_parts_.resize(static_cast<std::size_t>(threads));
+    std::vector<std::uint32_t> row_length(n, 0);
+    const auto collect_rows = [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& rows) {
+      rows.clear();
+      std::uint32_t cells_seen[27];
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::size_t row_begin = rows.size();
+        const int ncells = neighbor_cells(p.position[i], box, cells_seen);
+        for (int c = 0; c < ncells; ++c) {
+          const std::uint32_t cell = cells_seen[c];
+          for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+            const std::uint32_t j = cell_particles_[s];
+            if (j <= i) continue;
+            Vec<Dim> r = p.position[j] - p.position[i];
+            double image_vx;
+            box.minimum_image(r, image_vx);
+            const double reach = p.final_radius[i] + p.final_radius[j] + skin;
+            if (dot(r, r) < reach * reach) rows.push_back(j);
+          }
         }
+        std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row_begin), rows.end());
+        row_length[i] = static_cast<std::uint32_t>(rows.size() - row_begin);
       }
-      std::sort(new_partner.begin() + static_cast<std::ptrdiff_t>(row_begin), new_partner.end());
+    };
+    const auto chunk_begin = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
+    if (threads == 1) {
+      collect_rows(0, n, row_parts_[0]);
+    } else {
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+      for (int t = 0; t < threads; ++t) collect_rows(chunk_begin(t), chunk_begin(t + 1), row_parts_[static_cast<std::size_t>(t)]);
     }
-    new_row_start[n] = static_cast<std::uint32_t>(new_partner.size());
+    std::vector<std::uint32_t> new_row_start(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) new_row_start[i + 1] = new_row_start[i] + row_length[i];
+    std::vector<std::uint32_t> new_partner(new_row_start[n]);
+    for (int t = 0; t < threads; ++t) {
+      const auto& rows = row_parts_[static_cast<std::size_t>(t)];
+      std::copy(rows.begin(), rows.end(), new_partner.begin() + new_row_start[chunk_begin(t)]);
+    }
 
     // Carry history over: both rows are sorted, so a merge finds survivors.
     std::vector<ContactHistory<Dim>> new_history(new_partner.size());
@@ -168,6 +188,7 @@ class NeighborList {
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_particles_;
   std::vector<std::uint32_t> cell_of_;
+  std::vector<std::vector<std::uint32_t>> row_parts_;  // per thread, reused across builds
   std::array<int, Dim> ncell_{};
   Vec<Dim> cell_size_{};
   double range_ = 0.0;

@@ -129,6 +129,8 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
   const std::size_t n = p.size();
   const double g = box_.shear_rate();
   const double half_ly = 0.5 * box_.length(1);
+  box_.advance(dt);
+  const LeesEdwardsBox<Dim> box = box_;
   parallel_for(n, min_parallel_particles, [&](std::size_t i) {
     const double inv_m = 1.0 / p.mass[i];
     p.velocity[i] += (0.5 * dt * inv_m) * p.force[i];
@@ -137,11 +139,10 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
     p.position[i] += drift;
     drift[0] -= dt * g * (p.position[i][1] - 0.5 * drift[1] - half_ly);
     p.nonaffine_displacement[i] += drift;
+    box.wrap(p.position[i], p.velocity[i]);  // with the offset of the new time
   });
-  box_.advance(dt);
   time_ += dt;
   ++step_;
-  for (std::size_t i = 0; i < n; ++i) box_.wrap(p.position[i], p.velocity[i]);
   update_radii();
   rebuild_if_needed();
   compute_forces(sample != nullptr);

@@ -75,9 +75,6 @@ inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::ui
                           image_vx, dist2, effective_mass);
 }
 
-/// Loops shorter than these run serially (ARCHITECTURE.md: small systems).
-inline constexpr std::size_t min_parallel_particles = 2048;
-inline constexpr std::size_t min_parallel_pairs = 8192;
 
 template <int Dim>
 class Simulation {
