@@ -11,6 +11,9 @@ TMP = tempfile.mkdtemp(prefix="pf-vs-lammps-")
 GROW = 0.5          # strain of the growth from half to full size (both codes)
 SAMPLE = 0.01       # strain between stress samples (both codes)
 CHUNK = 0.2         # strain per LAMMPS run between manual box flips
+# Neighbour skin in d, both codes (SKIN=...). 0.2 is the skin of the LAMMPS
+# figures quoted in the issue (#4); docs/performance.md has a skin scan.
+SKIN = float(os.environ.get("SKIN") or 0.2)
 
 def windows(n):
     """(S0 = growth + warm-up strain, d1, d2, reps): timed window d2 - d1, averaged window d2."""
@@ -41,7 +44,7 @@ fluctuation = 0.5
 [output]
 sample_interval = {SAMPLE}
 [neighbor]
-skin = 0.3
+skin = {SKIN}
 """
 
 def run_partflow(n, strain, s0, threads, tag):
@@ -145,7 +148,7 @@ box tilt large
 read_data data.lmp
 set type 1 mass {m!r}
 timestep {dt!r}
-neighbor 0.3 bin
+neighbor {SKIN} bin
 neigh_modify delay 0 every 1 check yes
 # growth from d = 1/2 to 1 at constant mass (partflow random-grow), with pair granular and a fixed
 # cutoff (the list must cover the final size while radii grow). The pair style comes before

@@ -8,7 +8,7 @@
 # System: spheres d = 1, rho = 1, nu = 0.6, gammadot = 1, linear spring k = k* rho d^3 gammadot^2
 # = 1e4, normal dashpot from e = 0.7 via the reduced mass (LAMMPS gamma_n = C_n / m_eff),
 # tangential spring K_s = k (no tangential dashpot), mu = 0.5 capped by the total normal force
-# (partflow --set contact.friction_limit=total), dt = T_bc/50, neighbour skin 0.3 d.
+# (partflow --set contact.friction_limit=total), dt = T_bc/50, neighbour skin 0.2 d (SKIN=... to change).
 # Both codes start from their own random configuration: particles inserted at half size
 # (partflow random-grow; LAMMPS: a random sequential insertion written by this script) and
 # grown to full size while shearing, then sheared to steady state; only the steady phase
@@ -38,5 +38,5 @@ mkdir -p "$OUT"
 echo "machine: $(machine_line)"
 echo "partflow: $("$PARTFLOW" --version) ($BUILD)"
 echo "LAMMPS: $("$LMP" -h | grep -m1 -o 'Simulator - .*' | sed 's/Simulator - //') ($LMP)"
-MODE=$MODE PARALLEL=$PARALLEL PARTFLOW="$PARTFLOW" LMP="$LMP" OUT="$OUT" SIZES="${SIZES:-}" REPS="${REPS:-}" \
+MODE=$MODE PARALLEL=$PARALLEL PARTFLOW="$PARTFLOW" LMP="$LMP" OUT="$OUT" SIZES="${SIZES:-}" REPS="${REPS:-}" SKIN="${SKIN:-}" \
   python3 "$ROOT/bench/vs_lammps.py"

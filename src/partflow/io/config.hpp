@@ -74,7 +74,7 @@ struct OutputConfig {
 };
 
 struct NeighborConfig {
-  double skin = 0.3;  // in units of the mean diameter
+  double skin = 0.2;  // in units of the mean diameter (docs/performance.md: skin scan)
 };
 
 struct RunConfig {
