@@ -25,7 +25,7 @@ const std::map<std::string, std::vector<std::string>>& schema() {
         "initial_file", "threads"}},
       {"output", {"sample_interval", "snapshot_interval", "progress_interval", "solidlike_age", "profile_bins",
                   "checkpoint_interval", "checkpoint_strain"}},
-      {"neighbor", {"skin"}},
+      {"neighbor", {"skin", "sort_above"}},
   };
   return s;
 }
@@ -468,6 +468,11 @@ RunConfig load_config(const std::string& toml_text_in, const std::string& source
     r.require(*s > 0.0 && *s <= 2.0, "neighbor.skin", *s, "0 < skin <= 2 (in mean diameters)");
     c.neighbor.skin = *s;
   }
+  if (auto m = r.integer("neighbor", "sort_above")) {
+    r.require(*m >= 0, "neighbor.sort_above", static_cast<double>(*m),
+              "a particle count >= 0 (0: always renumber spatially; larger than N: never)");
+    c.neighbor.sort_above = *m;
+  }
 
   if (c.run.initial != InitialState::file) {
     const bool has_n = c.system.particles.has_value(), has_phi = c.system.solid_fraction.has_value();
@@ -530,7 +535,7 @@ RunConfig load_config(const std::string& toml_text_in, const std::string& source
                                    {"checkpoint_strain", c.output.checkpoint_strain},
                                    {"solidlike_age", c.output.solidlike_age},
                                    {"profile_bins", c.output.profile_bins}});
-  out.insert("neighbor", toml::table{{"skin", c.neighbor.skin}});
+  out.insert("neighbor", toml::table{{"skin", c.neighbor.skin}, {"sort_above", c.neighbor.sort_above}});
   std::ostringstream os;
   os << out << "\n";
   c.resolved_toml = os.str();

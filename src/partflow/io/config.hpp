@@ -75,6 +75,9 @@ struct OutputConfig {
 
 struct NeighborConfig {
   double skin = 0.2;  // in units of the mean diameter (docs/performance.md: skin scan)
+  // Renumber the particles in cell order at every list build when there are
+  // at least this many (docs/performance.md); below, the arrays fit in cache.
+  std::int64_t sort_above = 4096;
 };
 
 struct RunConfig {

@@ -131,16 +131,22 @@ void SnapshotWriter::write(const Simulation<Dim>& sim) {
 
   // Particles, padded to 3 components (z = 0 and spin (0, 0, w_z) in 2D).
   std::vector<double> pos(3 * n, 0.0), vel(3 * n, 0.0), spin(3 * n, 0.0), dia(n);
+  // Written in the order of the particles' initial numbers, whatever order
+  // the engine keeps them in (spatial sorting), so that row q of every
+  // snapshot is the same particle (ParaView, OVITO and h5py follow rows).
   std::vector<std::int32_t> id(n);
+  std::vector<std::uint32_t> row_of(n);  // engine index -> output row
+  for (std::size_t i = 0; i < n; ++i) row_of[i] = p.id[i];
   for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t q = row_of[i];
     for (int a = 0; a < Dim; ++a) {
-      pos[3 * i + a] = p.position[i][a];
-      vel[3 * i + a] = p.velocity[i][a];
+      pos[3 * q + a] = p.position[i][a];
+      vel[3 * q + a] = p.velocity[i][a];
     }
-    if constexpr (Dim == 2) spin[3 * i + 2] = p.angular_velocity[i][0];
-    else for (int a = 0; a < 3; ++a) spin[3 * i + a] = p.angular_velocity[i][a];
-    dia[i] = 2.0 * p.radius[i];
-    id[i] = static_cast<std::int32_t>(i);
+    if constexpr (Dim == 2) spin[3 * q + 2] = p.angular_velocity[i][0];
+    else for (int a = 0; a < 3; ++a) spin[3 * q + a] = p.angular_velocity[i][a];
+    dia[q] = 2.0 * p.radius[i];
+    id[q] = static_cast<std::int32_t>(q);
   }
   // Contacts: pairs, force on the partner, its normal component, branch
   // vector, and segment end points x_first, x_first + branch (which stay
@@ -149,8 +155,8 @@ void SnapshotWriter::write(const Simulation<Dim>& sim) {
   std::vector<double> force(3 * m, 0.0), branch(3 * m, 0.0), normal_force(m), points(6 * m, 0.0);
   for (std::size_t k = 0; k < m; ++k) {
     const auto& c = contacts[k];
-    pairs[2 * k] = static_cast<std::int32_t>(c.first);
-    pairs[2 * k + 1] = static_cast<std::int32_t>(c.partner);
+    pairs[2 * k] = static_cast<std::int32_t>(row_of[c.first]);
+    pairs[2 * k + 1] = static_cast<std::int32_t>(row_of[c.partner]);
     segments[2 * k] = static_cast<std::int32_t>(2 * k);
     segments[2 * k + 1] = static_cast<std::int32_t>(2 * k + 1);
     const double len = norm(c.branch);

@@ -151,6 +151,52 @@ class NeighborList {
     ++builds;
   }
 
+  /// The particles in cell order (z slowest, then y, then x): renumbering
+  /// them in this order puts neighbours next to each other in memory, and
+  /// gives each thread's contiguous particle range a compact slab of space.
+  std::vector<std::uint32_t> spatial_order(const ParticleData<Dim>& p, const LeesEdwardsBox<Dim>& box) {
+    range_ = list_range(p, skin);
+    build_cells(p, box);
+    return cell_particles_;
+  }
+
+  /// Follow a renumbering of the particles (new_index[old] = new): the
+  /// touching pairs and their histories are kept, re-keyed and re-sorted;
+  /// the next build() carries them over. A pair whose order flips (the
+  /// half list keeps first < partner) has its tangential spring negated,
+  /// since the spring is the displacement of partner relative to first.
+  void renumber(const std::vector<std::uint32_t>& new_index) {
+    struct Kept {
+      std::uint32_t first, partner;
+      ContactHistory<Dim> history;
+    };
+    std::vector<Kept> kept;
+    for (std::size_t k = 0; k < partner.size(); ++k) {
+      if (!in_contact[k]) continue;
+      Kept c{new_index[first[k]], new_index[partner[k]], history[k]};
+      if (c.first > c.partner) {
+        std::swap(c.first, c.partner);
+        c.history.tangential_spring = -c.history.tangential_spring;
+      }
+      kept.push_back(c);
+    }
+    std::sort(kept.begin(), kept.end(),
+              [](const Kept& a, const Kept& b) { return a.first != b.first ? a.first < b.first : a.partner < b.partner; });
+    const std::size_t n = row_start.empty() ? 0 : row_start.size() - 1;
+    std::fill(row_start.begin(), row_start.end(), 0);
+    first.resize(kept.size());
+    partner.resize(kept.size());
+    history.resize(kept.size());
+    in_contact.assign(kept.size(), 1);
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      first[k] = kept[k].first;
+      partner[k] = kept[k].partner;
+      history[k] = kept[k].history;
+      ++row_start[kept[k].first + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+  }
+
   /// Time of the last build and the range it covered (reported in diagnostics).
   double build_time() const { return build_time_; }
   double range() const { return range_; }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "partflow/core/vec.hpp"
@@ -25,8 +26,31 @@ struct ParticleData {
   /// build: continuous across the Lees-Edwards boundary, so it measures how
   /// far a particle moved relative to its neighbours.
   std::vector<Vec<Dim>> nonaffine_displacement;
+  /// The particle's number in the initial state (0 .. N-1). The engine may
+  /// renumber particles for locality (Simulation: spatial sorting); outputs
+  /// that identify particles use this.
+  std::vector<std::uint32_t> id;
 
   std::size_t size() const { return position.size(); }
+
+  /// Reorder: the particle now at index a is the one that was at order[a].
+  void permute(const std::vector<std::uint32_t>& order) {
+    const auto apply = [&](auto& v) {
+      auto copy = v;
+      for (std::size_t a = 0; a < order.size(); ++a) v[a] = copy[order[a]];
+    };
+    apply(position);
+    apply(velocity);
+    apply(angular_velocity);
+    apply(force);
+    apply(torque);
+    apply(radius);
+    apply(final_radius);
+    apply(mass);
+    apply(inertia);
+    apply(nonaffine_displacement);
+    apply(id);
+  }
 
   void resize(std::size_t n) {
     position.resize(n);
@@ -39,6 +63,9 @@ struct ParticleData {
     mass.resize(n);
     inertia.resize(n);
     nonaffine_displacement.resize(n);
+    const std::size_t old = id.size();
+    id.resize(n);
+    for (std::size_t i = old; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
 
   /// Set sizes and derive mass and moment of inertia from the solid density

@@ -42,6 +42,7 @@ void Simulation<Dim>::finish_setup() {
                         " (largest diameter + neighbor.skin); use more particles or a "
                         "smaller skin");
   update_radii();
+  sort_particles_if_large();
   neighbors_.build(particles_, box_, time_);
   cache_pair_coefficients();
   // Initial forces, so that the first half kick uses F(t = 0).
@@ -82,7 +83,8 @@ void Simulation<Dim>::refuse_overlapping_start() const {
     const double overlap = rsum - norm(r);
     const double d = 4.0 * p.radius[i] * p.radius[j] / rsum;
     if (overlap > tolerance * d)
-      throw ConfigError(config_.run.initial_file + ": particles " + std::to_string(i) + " and " + std::to_string(j) +
+      throw ConfigError(config_.run.initial_file + ": particles " + std::to_string(p.id[i]) + " and " +
+                        std::to_string(p.id[j]) +
                         " overlap by " + std::to_string(overlap / d) + " of their diameter; at most " +
                         std::to_string(tolerance) + " is allowed in an initial configuration");
   }
@@ -163,9 +165,31 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
 template <int Dim>
 void Simulation<Dim>::rebuild_if_needed() {
   if (neighbors_.needs_rebuild(particles_, box_.shear_rate(), time_)) {
+    sort_particles_if_large();
     neighbors_.build(particles_, box_, time_);
     cache_pair_coefficients();
   }
+}
+
+template <int Dim>
+void Simulation<Dim>::sort_particles_if_large() {
+  // Shear mixes particles along x within a strain of order one, so an
+  // order set once decays; renumbering at each build keeps the partners
+  // of a particle within a few cache lines of it (LAMMPS sorts atoms for
+  // the same reason, by default every 1000 steps).
+  const std::size_t n = particles_.size();
+  if (static_cast<std::int64_t>(n) < config_.neighbor.sort_above) return;
+  const std::vector<std::uint32_t> order = neighbors_.spatial_order(particles_, box_);
+  std::vector<std::uint32_t> new_index(n);
+  bool identity = true;
+  for (std::size_t a = 0; a < n; ++a) {
+    new_index[order[a]] = static_cast<std::uint32_t>(a);
+    identity = identity && order[a] == a;
+  }
+  if (identity) return;
+  particles_.permute(order);
+  neighbors_.renumber(new_index);
+  refresh_inverse_radii();
 }
 
 template <int Dim>
@@ -337,6 +361,7 @@ void Simulation<Dim>::save(CheckpointWriter& w) const {
   w.array(p.mass);
   w.array(p.inertia);
   w.array(p.nonaffine_displacement);
+  w.array(p.id);
   w.value(box_.lengths());
   w.value(box_.lees_edwards_offset());
   neighbors_.save(w);
@@ -366,6 +391,7 @@ void Simulation<Dim>::load(CheckpointReader& r) {
   p.mass = r.array<double>();
   p.inertia = r.array<double>();
   p.nonaffine_displacement = r.array<Vec<Dim>>();
+  p.id = r.array<std::uint32_t>();
   const auto lengths = r.value<Vec<Dim>>();
   box_ = LeesEdwardsBox<Dim>(lengths, config_.shear_rate);
   box_.set_lees_edwards_offset(r.value<double>());

@@ -144,6 +144,7 @@ class Simulation {
   void cache_pair_coefficients();
   void update_radii();
   void rebuild_if_needed();
+  void sort_particles_if_large();
   void refresh_inverse_radii();
   /// Pair forces and the per-particle force and torque sums.
   template <class Law, bool Measure>
