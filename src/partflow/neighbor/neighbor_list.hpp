@@ -24,7 +24,7 @@ namespace partflow {
 /// every listed pair and reads this struct only for the touching ones.
 template <int Dim>
 struct ContactHistory {
-  Vec<Dim> tangential_spring{};  // accumulated tangential displacement (Babic eq 5 / K_s)
+  Vec<Dim> tangential_spring{};    // accumulated tangential displacement (Babic eq 5 / K_s)
   std::int64_t contact_start = 0;  // step at which the current contact began
   double onset_overlap = 0.0;      // overlap at the first step of contact (incremental normal spring)
 };
@@ -111,7 +111,8 @@ class NeighborList {
       collect_rows(0, n, row_parts_[0]);
     } else {
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
-      for (int t = 0; t < threads; ++t) collect_rows(chunk_begin(t), chunk_begin(t + 1), row_parts_[static_cast<std::size_t>(t)]);
+      for (int t = 0; t < threads; ++t)
+        collect_rows(chunk_begin(t), chunk_begin(t + 1), row_parts_[static_cast<std::size_t>(t)]);
     }
     std::vector<std::uint32_t> new_row_start(n + 1, 0);
     for (std::size_t i = 0; i < n; ++i) new_row_start[i + 1] = new_row_start[i] + row_length[i];
@@ -180,8 +181,9 @@ class NeighborList {
       }
       kept.push_back(c);
     }
-    std::sort(kept.begin(), kept.end(),
-              [](const Kept& a, const Kept& b) { return a.first != b.first ? a.first < b.first : a.partner < b.partner; });
+    std::sort(kept.begin(), kept.end(), [](const Kept& a, const Kept& b) {
+      return a.first != b.first ? a.first < b.first : a.partner < b.partner;
+    });
     const std::size_t n = row_start.empty() ? 0 : row_start.size() - 1;
     std::fill(row_start.begin(), row_start.end(), 0);
     first.resize(kept.size());
@@ -248,7 +250,8 @@ class NeighborList {
 
   std::uint32_t cell_index(const std::array<int, Dim>& c) const {
     std::uint32_t idx = 0;
-    for (int a = Dim - 1; a >= 0; --a) idx = idx * static_cast<std::uint32_t>(ncell_[a]) + static_cast<std::uint32_t>(c[a]);
+    for (int a = Dim - 1; a >= 0; --a)
+      idx = idx * static_cast<std::uint32_t>(ncell_[a]) + static_cast<std::uint32_t>(c[a]);
     return idx;
   }
 
@@ -284,7 +287,7 @@ class NeighborList {
     for (int dy = -1; dy <= 1; ++dy) {
       const int row = cy + dy;
       double xs = x[0];
-      if (row < 0) xs += box.lees_edwards_offset();        // partners' lower images sit at x - offset
+      if (row < 0) xs += box.lees_edwards_offset();           // partners' lower images sit at x - offset
       if (row >= ncell_[1]) xs -= box.lees_edwards_offset();  // partners' upper images sit at x + offset
       const int cx = cell_coord(LeesEdwardsBox<Dim>::wrap_periodic(xs, box.length(0)), 0);
       for (int dx = -1; dx <= 1; ++dx) {

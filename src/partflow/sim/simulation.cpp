@@ -84,9 +84,9 @@ void Simulation<Dim>::refuse_overlapping_start() const {
     const double d = 4.0 * p.radius[i] * p.radius[j] / rsum;
     if (overlap > tolerance * d)
       throw ConfigError(config_.run.initial_file + ": particles " + std::to_string(p.id[i]) + " and " +
-                        std::to_string(p.id[j]) +
-                        " overlap by " + std::to_string(overlap / d) + " of their diameter; at most " +
-                        std::to_string(tolerance) + " is allowed in an initial configuration");
+                        std::to_string(p.id[j]) + " overlap by " + std::to_string(overlap / d) +
+                        " of their diameter; at most " + std::to_string(tolerance) +
+                        " is allowed in an initial configuration");
   }
 }
 
@@ -242,15 +242,16 @@ void Simulation<Dim>::compute_forces(const Law& law) {
     const auto& as_partner = neighbors_.as_partner;
     const std::uint8_t* const in_contact = neighbors_.in_contact.data();
     const PairForce<Dim>* const pair_force = pair_forces_.data();
-#pragma omp parallel num_threads(static_cast<int>(threads))
+#pragma omp parallel num_threads(static_cast <int>(threads))
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       const std::size_t count = static_cast<std::size_t>(omp_get_num_threads());
       const auto owned_begin = [&](std::size_t part) -> std::size_t {
         if (part >= count) return n;
         const auto target = static_cast<std::uint32_t>(npairs * part / count);
-        return static_cast<std::size_t>(std::lower_bound(row_start.begin(), row_start.begin() + static_cast<std::ptrdiff_t>(n), target) -
-                                        row_start.begin());
+        return static_cast<std::size_t>(
+            std::lower_bound(row_start.begin(), row_start.begin() + static_cast<std::ptrdiff_t>(n), target) -
+            row_start.begin());
       };
       const std::size_t lo = owned_begin(t), hi = owned_begin(t + 1);
       for (std::size_t i = lo; i < hi; ++i) {

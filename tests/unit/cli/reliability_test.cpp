@@ -4,20 +4,18 @@
 // the run still finishes bit-identically; numerical blow-ups stop with a
 // diagnosis; threaded runs are reproducible.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-#include <cmath>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "run_binary.hpp"
 
@@ -57,7 +55,8 @@ std::string config_3d(int particles, const std::string& run_keys) {
   std::ofstream f(path);
   f << "[system]\ndimension = 3\nparticles = " << particles << "\nsolid_fraction = 0.6\n"
     << "[contact]\nk_star = 1e4\nrestitution = 0.7\n"
-    << "[run]\ninitial = \"random-grow\"\n" << run_keys;
+    << "[run]\ninitial = \"random-grow\"\n"
+    << run_keys;
   return path.string();
 }
 
@@ -65,7 +64,9 @@ const std::string small_2d = "--set run.strain=20 --set run.warmup_strain=2";
 std::string small_3d() { return config_3d(200, "grow_strain = 0.5\nstrain = 2.0\nwarmup_strain = 1.0\n"); }
 
 TEST(Reliability, ResumeIsBitIdentical) {
-  for (const std::string& args : {small_2d, small_3d()}) {
+  // The third case renumbers the particles at every list build (spatial
+  // sorting, on by default only for N >= 4096).
+  for (const std::string& args : {small_2d, small_3d(), small_3d() + " --set neighbor.sort_above=0"}) {
     const auto a = fresh("full"), b = fresh("split");
     ASSERT_EQ(run("run -q " + args + " --out " + a.string()), 0);
     // Stop half-way as an interruption would, then resume.
@@ -123,8 +124,9 @@ TEST(Reliability, SigkillAtRandomMomentsLosesNothing) {
   bool first = true;
   int kills = 0;
   for (int attempt = 0; attempt < 40; ++attempt) {
-    const std::string cmd = first || !fs::exists(dir / "checkpoint.bin") ? "run -q " + args + " --force --out " + dir.string()
-                                                                          : "run -q --resume " + dir.string();
+    const std::string cmd = first || !fs::exists(dir / "checkpoint.bin")
+                                ? "run -q " + args + " --force --out " + dir.string()
+                                : "run -q --resume " + dir.string();
     const pid_t pid = start(cmd);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     const bool killed = kill(pid, SIGKILL) == 0;
@@ -154,7 +156,8 @@ TEST(Reliability, BlowUpIsDiagnosed) {
   // through each other; the run must stop and say why.
   const auto dir = fresh("blowup");
   std::string out;
-  EXPECT_EQ(run("run -q --set contact.B=3 --set run.strain=20 --set run.warmup_strain=1 --out " + dir.string(), &out), 1);
+  EXPECT_EQ(run("run -q --set contact.B=3 --set run.strain=20 --set run.warmup_strain=1 --out " + dir.string(), &out),
+            1);
   EXPECT_NE(out.find("blow-up"), std::string::npos) << out;
   EXPECT_NE(out.find("dt_fraction"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(dir / "diagnostic" / "snapshots.h5"));
@@ -173,6 +176,12 @@ TEST(Reliability, ThreadedRunsAreReproducible) {
   ASSERT_EQ(run("run -q --threads 2 " + args + " --out " + two.string(), nullptr, env), 0);
   ASSERT_EQ(run("run -q --threads 2 " + args + " --out " + again.string(), nullptr, env), 0);
   EXPECT_EQ(bytes(two / "checkpoint.bin"), bytes(again / "checkpoint.bin"));
+  // The same with spatial sorting (on by default only for N >= 4096).
+  const auto sorted = fresh("t2s"), sorted_again = fresh("t2sb");
+  const std::string sort = " --set neighbor.sort_above=0";
+  ASSERT_EQ(run("run -q --threads 2 " + args + sort + " --out " + sorted.string(), nullptr, env), 0);
+  ASSERT_EQ(run("run -q --threads 2 " + args + sort + " --out " + sorted_again.string(), nullptr, env), 0);
+  EXPECT_EQ(bytes(sorted / "checkpoint.bin"), bytes(sorted_again / "checkpoint.bin"));
   // A different thread count adds the same pair forces in another order:
   // round-off differences that the chaotic dynamics amplify, so the
   // trajectories part, but the stresses must agree within their errors.
