@@ -90,7 +90,7 @@ void contact_geometries(const Simulation<Dim>& sim, std::vector<ContactGeometry<
     const double rsum = p.radius[i] + p.radius[j];
     if (dist2 >= rsum * rsum) continue;
     const double m_eff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-    ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, dist2, m_eff);
+    ContactGeometry<Dim> g = contact_geometry(p, i, j, r, image_vx, m_eff);
     g.damping_scale = std::sqrt(m_eff * sim.derived().stiffness);
     geo.push_back(g);
     springs.push_back(nl.history[k].tangential_spring);

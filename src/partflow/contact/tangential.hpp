@@ -68,7 +68,6 @@ struct SpringSlider {
       }
     }
     // (With K_s = 0 the spring carries no force and the value stored is moot.)
-    // (With K_s = 0 the spring carries no force and the value stored is moot.)
     const Vec<Dim> reset = -(1.0 / (kt > 0.0 ? kt : 1.0)) * ft;
     for (int a = 0; a < Dim; ++a) spring[a] = sliding ? reset[a] : spring[a];
     if constexpr (Measure) {

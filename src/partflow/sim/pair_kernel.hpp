@@ -210,12 +210,9 @@ void process_pairs(const PairKernelArrays<Dim> arrays, const Law& law, std::size
   const std::uint32_t* const partner = a.partner;
   auto* const history = a.history;
   std::uint8_t* const in_contact = a.in_contact;
-  auto* const pair_force = a.pair_force;
   [[maybe_unused]] auto* const pair_sample = a.pair_sample;
   const double* const effective_mass = a.effective_mass;
   const double* const damping_scale = a.damping_scale;
-  [[maybe_unused]] auto* const force = a.force;
-  [[maybe_unused]] auto* const torque = a.torque;
   const LeesEdwardsBox<Dim> box = a.box;
   const std::int64_t now = a.now;
   constexpr int S = spin_components<Dim>;

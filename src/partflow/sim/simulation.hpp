@@ -36,45 +36,22 @@ struct ContactRecord {
   Vec<Dim> force;   // on partner; -force on first
 };
 
-/// The geometry of a touching pair i, j with minimum-image separation
-/// r = x_j - x_i (|r|^2 = dist2 < (R_i + R_j)^2) and the x velocity image_vx
-/// that j's image carries: Babic eqs 1-3. onset_overlap is left to the caller.
-/// effective_mass is the pair's m_i m_j / (m_i + m_j) (cached per pair by
-/// the force driver); damping_scale is left to the caller as well. Takes
-/// the particle arrays as pointers so that the force kernel can hoist them.
-template <int Dim>
-[[gnu::always_inline]] inline ContactGeometry<Dim> contact_geometry(const Vec<Dim>* position, const Vec<Dim>* velocity,
-                                                                    const Spin<Dim>* spin, const double* radius,
-                                                                    std::uint32_t i, std::uint32_t j, const Vec<Dim>& r,
-                                                                    double image_vx, double dist2,
-                                                                    double effective_mass) {
-  (void)position;
-  const double rsum = radius[i] + radius[j];
-  const double dist = std::sqrt(dist2);
-  ContactGeometry<Dim> g;
-  g.normal = (1.0 / dist) * r;
-  g.overlap = rsum - dist;
-  g.onset_overlap = 0.0;
-  g.effective_mass = effective_mass;
-  g.damping_scale = 0.0;
-  g.contact_diameter = 4.0 * radius[i] * radius[j] / rsum;
-  // Babic eq 2: velocity of j's contact point P_B relative to i's P_A.
-  Vec<Dim> vj = velocity[j];
-  vj[0] += image_vx;
-  g.relative_velocity =
-      (vj + cross(spin[j], -radius[j] * g.normal)) - (velocity[i] + cross(spin[i], radius[i] * g.normal));
-  g.normal_velocity = dot(g.relative_velocity, g.normal);
-  g.tangential_velocity = g.relative_velocity - g.normal_velocity * g.normal;
-  return g;
-}
-
+/// The geometry of a touching pair i, j of p with minimum-image separation
+/// r = x_j - x_i and the x velocity image_vx that j's image carries, formed
+/// exactly as the force kernel forms it (pair_kernel.hpp); for tests and
+/// benchmarks that evaluate one contact at a time. onset_overlap and
+/// damping_scale are left to the caller.
 template <int Dim>
 inline ContactGeometry<Dim> contact_geometry(const ParticleData<Dim>& p, std::uint32_t i, std::uint32_t j,
-                                             const Vec<Dim>& r, double image_vx, double dist2, double effective_mass) {
-  return contact_geometry(p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.radius.data(), i, j, r,
-                          image_vx, dist2, effective_mass);
+                                             const Vec<Dim>& r, double image_vx, double effective_mass) {
+  Vec<Dim> dv = p.velocity[j] - p.velocity[i];
+  dv[0] += image_vx;
+  const Spin<Dim> spin_sum = p.radius[i] * p.angular_velocity[i] + p.radius[j] * p.angular_velocity[j];
+  ContactGeometry<Dim> g = contact_geometry(r, dv, spin_sum, p.radius[i] + p.radius[j],
+                                            0.25 * (1.0 / p.radius[i] + 1.0 / p.radius[j]));
+  g.effective_mass = effective_mass;
+  return g;
 }
-
 
 template <int Dim>
 class Simulation {

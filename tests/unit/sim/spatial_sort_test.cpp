@@ -43,7 +43,6 @@ TEST(SpatialSort, SortedRunFollowsUnsortedRunById) {
   for (int s = 0; s < 600; ++s) {
     plain.step();
     sorted.step();
-    const auto& a = plain.particles();
     const auto& b = sorted.particles();
     for (std::size_t i = 0; i < b.size(); ++i) renumbered = renumbered || b.id[i] != i;
     if (sorted.neighbors().builds > 2) flipped_springs_tested = true;
