@@ -20,7 +20,8 @@
 
 namespace partflow {
 
-/// Per-pair force output of the force pass, consumed by the gather. Both
+/// Per-pair force output of the force pass: read back for partners owned by
+/// another thread, for snapshots and for checkpoints. Both
 /// torques follow from one vector: the arm of i is R_i n and that of j is
 /// -R_j n, so T_i = R_i n x (-F) = R_i (F x n) and T_j = R_j (F x n).
 template <int Dim>
@@ -129,8 +130,8 @@ template <bool Measure, int Dim, class Law>
   auto* const history = a.history;
   auto* const pair_force = a.pair_force;
   [[maybe_unused]] auto* const pair_sample = a.pair_sample;
-  [[maybe_unused]] auto* const force = a.force;
-  [[maybe_unused]] auto* const torque = a.torque;
+  auto* const force = a.force;
+  auto* const torque = a.torque;
   [[maybe_unused]] const std::int64_t now = a.now;
   constexpr int S = spin_components<Dim>;
   // Stage 2: no memory access but the batch; the compiler vectorises it.
@@ -192,15 +193,17 @@ template <bool Measure, int Dim, class Law>
 //     a contact that just ended is closed (rare), a touching pair has its
 //     inputs gathered into the batch (structure of arrays);
 //  2. over the batch: the contact law (Babic eqs 1-6), no memory access
-//     but the batch, a loop the compiler vectorises (omp simd);
+//     but the batch, a loop the compiler vectorises;
 //  3. over the batch: springs back into the histories, pair forces into
 //     the buffer, force and torques onto the particles (the partner only
 //     if it is below owned_end).
-// Contributions reach each particle in increasing pair index either way.
+// Within one call, contributions reach each particle in increasing pair index.
 template <bool Measure, int Dim, class Law>
-void process_pairs(const PairKernelArrays<Dim> arrays, const Law& law, std::size_t begin, std::size_t end,
-                   std::uint32_t owned_end, ContactBatch<Dim>& b, ForceTally& tally) {
-  const PairKernelArrays<Dim> a = arrays;
+void process_pairs(const PairKernelArrays<Dim> a, const Law& law, std::size_t begin, std::size_t end,
+                   std::uint32_t owned_end, ContactBatch<Dim>& b, ForceTally& thread_tally) {
+  // A local tally: the per-thread tallies sit side by side in memory, and
+  // updating them per contact would bounce a shared cache line.
+  ForceTally tally = thread_tally;
   const auto* const position = a.position;
   const auto* const velocity = a.velocity;
   const auto* const spin = a.spin;
@@ -266,6 +269,7 @@ void process_pairs(const PairKernelArrays<Dim> arrays, const Law& law, std::size
     }
   }
   if (count > 0) run_batch<Measure>(a, law, b, count, owned_end, tally);
+  thread_tally = tally;
 }
 
 }  // namespace partflow

@@ -242,7 +242,8 @@ void Simulation<Dim>::compute_forces(const Law& law) {
     const auto& as_partner = neighbors_.as_partner;
     const std::uint8_t* const in_contact = neighbors_.in_contact.data();
     const PairForce<Dim>* const pair_force = pair_forces_.data();
-#pragma omp parallel num_threads(static_cast <int>(threads))
+    const int team = static_cast<int>(threads);
+#pragma omp parallel num_threads(team)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       const std::size_t count = static_cast<std::size_t>(omp_get_num_threads());
@@ -366,9 +367,9 @@ void Simulation<Dim>::save(CheckpointWriter& w) const {
   w.value(box_.lengths());
   w.value(box_.lees_edwards_offset());
   neighbors_.save(w);
-  // Pairs apart carry zero force; the serial force pass leaves their
-  // buffer entries stale, so they are written as zeros (the bytes of a
-  // checkpoint do not depend on the thread count).
+  // Pairs apart carry zero force; the force pass leaves their buffer
+  // entries stale, so they are written as zeros (a checkpoint holds no
+  // leftovers of earlier contacts).
   std::vector<PairForce<Dim>> forces(neighbors_.pairs());
   for (std::size_t k = 0; k < forces.size(); ++k)
     if (neighbors_.in_contact[k]) forces[k] = pair_forces_[k];
