@@ -2,10 +2,13 @@
 // real version of `partflow validate babic1990` (the full table, longer
 // runs and both friction limits are in docs/validation/babic1990.md).
 //
-// Tolerances: the validation issue's bands from long runs of an
-// independent code (tight: 5% on the stresses, 7% on c), widened by the
-// scatter of these shorter runs, measured by the block-averaged standard
-// error of each run: |ours - paper| <= band |paper| + 3 se.
+// Tolerances: the agreement bands of data/reference (tight points: 5% on
+// the stresses, 7% on c, from long runs of an independent code; 5% on the
+// other columns of babic1990_quantity_bands.csv), widened by half a unit of
+// the table's last printed digit and by 2 standard errors of our run:
+// |ours - paper| <= band |paper| + rounding + 2 se. The tight points run
+// 10x the paper's length at B = 0.0707 and 24x at B = 0.01, so that the
+// standard error is below 1% and a 5% band means at most about 7%.
 #include "partflow/studies/babic1990.hpp"
 
 #include <gtest/gtest.h>
@@ -27,10 +30,19 @@ const ReferenceTable& table() {
   return t;
 }
 
-double paper(double B, double C, const std::string& column) {
-  if (const auto r = table().row_of(B, C)) return table().at(*r, column);
+const ReferenceTable& quantity_bands() {
+  static const ReferenceTable t =
+      read_reference_table(std::string(PARTFLOW_SOURCE_DIR) + "/data/reference/babic1990_quantity_bands.csv");
+  return t;
+}
+
+struct PaperValue {
+  double value, rounding;
+};
+PaperValue paper(double B, double C, const std::string& column) {
+  if (const auto r = table().row_of(B, C)) return {table().at(*r, column), table().half_unit(*r, column)};
   ADD_FAILURE() << "no row B = " << B << ", C = " << C;
-  return NAN;
+  return {NAN, NAN};
 }
 
 nlohmann::json run(double B, double C, std::int64_t steps, FrictionLimit limit = FrictionLimit::elastic) {
@@ -44,9 +56,12 @@ Value get(const nlohmann::json& s, const std::string& dotted) {
   return {summary_number(s, dotted), summary_stderr(s, dotted)};
 }
 
-void expect_within(const Value& ours, double reference, double band, const std::string& what) {
-  EXPECT_LE(std::abs(ours.mean - reference), band * std::abs(reference) + 3.0 * ours.se)
-      << what << ": ours " << ours.mean << " +- " << ours.se << ", paper " << reference;
+// The rule of the report's "within?" columns (studies/babic1990.cpp within_band).
+void expect_within(const Value& ours, const PaperValue& paper, double band, const std::string& what) {
+  EXPECT_LE(std::abs(ours.mean - paper.value), band * std::abs(paper.value) + paper.rounding + 2.0 * ours.se)
+      << what << ": ours " << ours.mean << " +- " << ours.se << ", paper " << paper.value << " (ours/paper "
+      << ours.mean / paper.value << ", band " << band << ")";
+  EXPECT_LT(ours.se, 0.01 * std::abs(ours.mean)) << what << ": the run is too short for the band to mean ~7%";
 }
 
 void tight_point(double B, double C, std::int64_t steps) {
@@ -56,16 +71,28 @@ void tight_point(double B, double C, std::int64_t steps) {
   expect_within(get(s, "stress.inertial.xx"), paper(B, C, "tau11"), 0.05, "tau11*");
   expect_within(get(s, "stress.inertial.yy"), paper(B, C, "tau22"), 0.05, "tau22*");
   expect_within(get(s, "coordination_number"), paper(B, C, "c"), 0.07, "c");
-  // Energy balance (eq 17) within 5% in steady state.
+  int judged = 0;
+  for (std::size_t r = 0; r < quantity_bands().size(); ++r) {
+    const std::string& q = quantity_bands().text(r, "quantity");
+    const double band = quantity_bands().at(r, "band");
+    if (std::isnan(band)) continue;
+    expect_within(get(s, babic1990_summary_key(q)), paper(B, C, q), band, q);
+    ++judged;
+  }
+  EXPECT_GE(judged, 10);
+  // Energy balance (eq 17) within 1% in steady state; its error is the
+  // boundary-term split of measure/summary.hpp, which matches the seed
+  // scatter.
   const Value eb = get(s, "energy_balance_residual");
-  EXPECT_LE(std::abs(eb.mean), 0.05 + 3.0 * eb.se) << "energy balance " << eb.mean << " +- " << eb.se;
+  EXPECT_LE(std::abs(eb.mean), 0.01 + 2.0 * eb.se) << "energy balance " << eb.mean << " +- " << eb.se;
+  EXPECT_LT(eb.se, 0.005);
 }
 
-// Run lengths: the paper's (steps_k) for B = 0.0707; for B = 0.01 the
-// paper's 200k steps; this keeps the suite at about 20 s on one core.
-TEST(Babic1990, TightPointB00707C05) { tight_point(0.0707, 0.5, 100000); }
-TEST(Babic1990, TightPointB00707C07) { tight_point(0.0707, 0.7, 100000); }
-TEST(Babic1990, TightPointB001C05) { tight_point(0.01, 0.5, 200000); }
+// Run lengths: 10x the paper's steps_k at B = 0.0707 (100k), 24x at
+// B = 0.01, C = 0.5 (200k): about 40 s on one core together.
+TEST(Babic1990, TightPointB00707C05) { tight_point(0.0707, 0.5, 1000000); }
+TEST(Babic1990, TightPointB00707C07) { tight_point(0.0707, 0.7, 1000000); }
+TEST(Babic1990, TightPointB001C05) { tight_point(0.01, 0.5, 4800000); }
 
 TEST(Babic1990, BinaryCollisionRegimeAtSmallB) {
   // At B = 0.001, C = 0.5 nearly all contacts are binary collisions, so
@@ -74,7 +101,7 @@ TEST(Babic1990, BinaryCollisionRegimeAtSmallB) {
   const Value r = get(s, "c_over_f_tc");
   EXPECT_NEAR(r.mean, 1.0, 0.05 + 3.0 * r.se);
   const Value eb = get(s, "energy_balance_residual");
-  EXPECT_LE(std::abs(eb.mean), 0.05 + 3.0 * eb.se);
+  EXPECT_LE(std::abs(eb.mean), 0.02 + 2.0 * eb.se);
 }
 
 TEST(Babic1990, PhaseChangeInCoordinationNumber) {

@@ -266,8 +266,9 @@ MeanEstimate function_of_means(const std::vector<const std::vector<double>*>& se
 /// the time derivative of a bounded quantity, as tau_xy - Gamma = dE/dt is
 /// for the energy balance (Babic eq 17), the true error falls like 1/n
 /// (the boundary term |Delta E| / (T Gamma)), which no lag window resolves:
-/// energy_balance_residual's error comes out 8-10x the seed scatter
-/// (independent-error formula 19-23x), conservative but not sharp.
+/// through this function the energy balance's error came out 8-10x the seed
+/// scatter, so energy_balance_residual (measure/summary.hpp) splits off the
+/// boundary term instead.
 inline MeanEstimate ratio_of_means(const std::vector<double>& num, const std::vector<double>& den) {
   return function_of_means({&num, &den}, [](const std::vector<double>& m) { return m[0] / m[1]; });
 }

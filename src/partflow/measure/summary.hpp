@@ -57,19 +57,56 @@ inline MeanEstimate per_contact_average(const std::vector<double>& sum, const st
 }
 
 /// Babic eq 17: in steady state tau_xy gammadot = Gamma; in the scaled
-/// variables tau_xy* = Gamma*, so tau_xy*/Gamma* - 1 vanishes. The error is
-/// that of the ratio of paired series (ratio_of_means). It is conservative:
-/// tau_xy* - Gamma* = dE*/dgamma is a time derivative, whose mean over a
-/// window is a boundary term that falls like 1/n, which no lag window
-/// resolves. Measured over 8 seeds of the default case (200 strain): seed
-/// SD 0.0017; the boundary term alone, sqrt(2) sd(E*)/(Delta gamma Gamma*),
-/// gives 0.0008 (too small: the sampled mean also carries a quadrature
-/// error), the white-noise error of the linearised series 0.0077.
+/// variables tau_xy* = Gamma*, so tau_xy*/Gamma* - 1 vanishes.
+///
+/// The error is not that of a ratio of two noisy means: by eq 9,
+/// tau_xy* - Gamma* = dE*/dgamma with E* = T_t* + T_r* + V*, a time
+/// derivative, whose spectral density vanishes at zero frequency, so any
+/// lag-window estimate of its mean's error is dominated by noise (it came
+/// out 9x the seed scatter). Instead the sampled mean is split exactly into
+///   mean(tau* - Gamma*) = [E*(end) - E*(start)] / Delta gamma + mean(q),
+///   q_k = (tau* - Gamma*)_k - (E*_{k+1} - E*_k) / (gamma_{k+1} - gamma_k),
+/// plus the last sample's share. The boundary term's error is
+/// sqrt(2) sd(E*) / Delta gamma (start and end states uncorrelated over a
+/// window much longer than E's correlation time; smaller otherwise, so
+/// conservative); q, the quadrature error of sampling a rough power signal,
+/// decorrelates within a few samples and its mean's error is the usual
+/// block_average one. The two add in quadrature; the denominator's error
+/// is second order because the numerator is near zero. Measured on 12
+/// seeds of the default case (400 strain): mean reported error 0.00141
+/// against a seed-to-seed SD of 0.00144 (chi^2 11.5 for 11 dof); the
+/// ratio-of-means error was 0.0130.
 inline MeanEstimate energy_balance_residual(const std::vector<double>& shear_stress,
-                                            const std::vector<double>& dissipation) {
+                                            const std::vector<double>& dissipation,
+                                            const std::vector<double>& fluctuation_energy,
+                                            const std::vector<double>& strain) {
   MeanEstimate r = ratio_of_means(shear_stress, dissipation);
   r.mean -= 1.0;
-  return r;
+  const std::size_t n = shear_stress.size();
+  if (n < 3 || fluctuation_energy.size() != n || strain.size() != n) return r;
+  const double span = strain.back() - strain.front();
+  if (!(span > 0.0)) return r;
+  std::vector<double> quadrature(n - 1);
+  double mean_dissipation = 0.0, mean_energy = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mean_dissipation += dissipation[k] / static_cast<double>(n);
+    mean_energy += fluctuation_energy[k] / static_cast<double>(n);
+  }
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const double dgamma = strain[k + 1] - strain[k];
+    if (!(dgamma > 0.0)) return r;
+    quadrature[k] = shear_stress[k] - dissipation[k] - (fluctuation_energy[k + 1] - fluctuation_energy[k]) / dgamma;
+  }
+  double energy_variance = 0.0;
+  for (const double e : fluctuation_energy) energy_variance += (e - mean_energy) * (e - mean_energy);
+  energy_variance /= static_cast<double>(n - 1);
+  const MeanEstimate q = block_average(quadrature);
+  const double boundary = std::sqrt(2.0 * energy_variance) / span;
+  MeanEstimate out = q;
+  out.mean = r.mean;
+  out.samples = n;
+  out.stderr_ = std::sqrt(q.stderr_ * q.stderr_ + boundary * boundary) / std::abs(mean_dissipation);
+  return out;
 }
 
 /// c / (f t_c) with t_c of Babic eq 8 in units of 1/gammadot: = 1 for purely binary collisions.
@@ -137,7 +174,11 @@ Summary summarise(const TimeSeries& ts, const SummaryInputs& in) {
   // mu = tau_xy / p, the friction coefficient of the mu(I) rheology, and I.
   out.values["friction_coefficient"] = ratio_of_means(xy, tail.at("pressure"));
   out.values["inertial_number"] = inertial_number(out.values.at("pressure"));
-  out.values["energy_balance_residual"] = energy_balance_residual(xy, tail.at("dissipation.total"));
+  std::vector<double> fluctuation_energy = tail.at("energy.translational");  // T_t* + T_r* + V* (Babic eq 9)
+  for (std::size_t k = 0; k < fluctuation_energy.size(); ++k)
+    fluctuation_energy[k] += tail.at("energy.rotational")[k] + tail.at("energy.potential")[k];
+  out.values["energy_balance_residual"] =
+      energy_balance_residual(xy, tail.at("dissipation.total"), fluctuation_energy, tail.at("strain"));
   MeanEstimate tc;
   tc.mean = contact_time_ratio(ended, duration, in.dt, in.binary_collision_time);
   out.values["contact_time_ratio"] = tc;

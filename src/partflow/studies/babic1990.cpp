@@ -60,7 +60,7 @@ const std::vector<Quantity>& quantities() {
 const Quantity& quantity(const std::string& paper_column) {
   for (const auto& q : quantities())
     if (paper_column == q.paper) return q;
-  throw std::logic_error("no Babic quantity " + paper_column);
+  throw std::invalid_argument("no Babic quantity " + paper_column);
 }
 
 /// The report's tables, grouped by what they measure (Babic Tables 1-3).
@@ -93,6 +93,54 @@ Agreement agreement_of(const ReferenceTable& classes, double B, double C) {
   return {classes.text(*r, "class"), classes.at(*r, "tolerance"), classes.at(*r, "tolerance_c")};
 }
 
+/// |ours - paper| <= band |paper| + rounding + 2 se: the agreement rule of
+/// the report and of tests/validation/babic1990_test.cpp.
+bool within_band(double ours, double se, double paper, double rounding, double band) {
+  return std::abs(ours - paper) <= band * std::abs(paper) + rounding + 2.0 * se;
+}
+
+/// The Table 1-3 columns beyond the stresses and c, judged at the tight
+/// points by the bands of data/reference/babic1990_quantity_bands.csv.
+std::string other_columns_section(const std::vector<const nlohmann::json*>& cases, const ReferenceTable& table,
+                                  const ReferenceTable& classes, const ReferenceTable& bands) {
+  std::ostringstream md;
+  md << "### Other columns at the tight points (babic1990_quantity_bands.csv)\n\n";
+  std::ostringstream judged, not_judged;
+  for (std::size_t b = 0; b < bands.size(); ++b) {
+    const double band = bands.at(b, "band");
+    if (std::isfinite(band))
+      judged << (judged.tellp() > 0 ? ", " : "") << quantity(bands.text(b, "quantity")).label << " (" << fmt(100 * band)
+             << "%)";
+    else
+      not_judged << "- " << quantity(bands.text(b, "quantity")).label << ": " << bands.text(b, "reason") << "\n";
+  }
+  md << "Judged: " << judged.str()
+     << ", each widened by half a unit of the table's last digit and 2 standard errors. Reported, not judged:\n\n"
+     << not_judged.str() << "\n| B | C | worst column | its |ours/paper - 1| | all within? |\n|---|---|---|---|---|\n";
+  for (const auto* c : cases) {
+    const double B = (*c)["B"].get<double>(), C = (*c)["C"].get<double>();
+    const auto r = table.row_of(B, C);
+    if (!(*c)["ok"].get<bool>() || !r || agreement_of(classes, B, C).cls != "tight") continue;
+    const auto& s = (*c)["summary"];
+    std::string worst_column;
+    double worst = -1.0;
+    bool within = true;
+    for (std::size_t b = 0; b < bands.size(); ++b) {
+      const double band = bands.at(b, "band");
+      if (!std::isfinite(band)) continue;
+      const Quantity& q = quantity(bands.text(b, "quantity"));
+      const double paper = table.at(*r, q.paper);
+      const double ours = summary_number(s, q.summary), se = summary_stderr(s, q.summary);
+      if (std::abs(ours / paper - 1.0) > worst) worst = std::abs(ours / paper - 1.0), worst_column = q.label;
+      if (!within_band(ours, se, paper, table.half_unit(*r, q.paper), band)) within = false;
+    }
+    md << "| " << B << " | " << fmt(C) << " | " << worst_column << " | " << fmt(100 * worst, 3) << "% | "
+       << (within ? "yes" : "**no**") << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
 }  // namespace
 
 std::string babic1990_case_config(double B, double C, FrictionLimit limit, std::int64_t steps, std::uint64_t seed) {
@@ -115,6 +163,8 @@ std::string babic1990_case_config(double B, double C, FrictionLimit limit, std::
   os << "warmup_strain = " << 0.1 * derive_plan(c, mean_particle_mass(c)).schedule.total_strain << "\n";
   return os.str();
 }
+
+std::string babic1990_summary_key(const std::string& paper_column) { return quantity(paper_column).summary; }
 
 std::string default_reference_dir() { return std::string(build_info::source_dir) + "/data/reference"; }
 
@@ -367,7 +417,8 @@ std::string babic1990_report(const nlohmann::json& results, const std::string& r
     }
     // Agreement with the expectations of the validation issue.
     md << "### Agreement classes (tau21*, tau11*, tau22*; c at tight points)\n\n"
-       << "tight: within 5%; loose: 15%; intermittent: 40%, each widened by 2 standard errors of our run. "
+       << "tight: within 5%; loose: 15%; intermittent: 40%, each widened by half a unit of the table's last digit and "
+          "by 2 standard errors of our run. "
        << "Disputed points are reported, not judged.\n\n| B | C | class | worst |ours/paper - 1| | within? | energy "
           "balance (eq 17) |\n|---|---|---|---|---|---|\n";
     for (const auto* c : cases) {
@@ -388,7 +439,8 @@ std::string babic1990_report(const nlohmann::json& results, const std::string& r
         const double dev = std::abs(ours / paper - 1.0);
         worst = std::max(worst, dev);
         const double tol = col == "c" ? agreement.tolerance_c : agreement.tolerance;
-        if (std::isfinite(tol) && std::abs(ours - paper) > tol * std::abs(paper) + 2.0 * se) within = false;
+        if (std::isfinite(tol) && !within_band(ours, se, paper, table.half_unit(static_cast<std::size_t>(r), col), tol))
+          within = false;
       }
       md << "| " << B << " | " << fmt(C) << " | " << (cls.empty() ? "-" : cls) << " | " << fmt(100 * worst, 3) << "% | "
          << (cls.empty() || cls == "disputed" ? "-" : (within ? "yes" : "**no**")) << " | "
@@ -396,6 +448,8 @@ std::string babic1990_report(const nlohmann::json& results, const std::string& r
          << fmt(100 * summary_stderr(s, "energy_balance_residual"), 2) << "% |\n";
     }
     md << "\n";
+    md << other_columns_section(cases, table, classes,
+                                read_reference_table(reference_dir + "/babic1990_quantity_bands.csv"));
     // Phase change (Babic section 4): jump in c between C = 0.825 and 0.85.
     md << "### Phase change in coordination number (C = 0.825 -> 0.85)\n\n| B | c(0.825) | c(0.85) | ratio | paper "
           "ratio |\n|---|---|---|---|---|\n";

@@ -33,6 +33,11 @@ std::string babic1990_case_config(double B, double C, FrictionLimit limit, std::
 /// figures. Returns 0 when every case ran, 1 otherwise.
 int run_babic1990(const Babic1990Options& options, const std::string& executable);
 
+/// The summary.json key that measures a column of Tables 1-3 ("tau21" ->
+/// "stress.inertial.xy", "Gamma_fr" -> "dissipation.friction_eq13", ...);
+/// throws std::invalid_argument for a column partflow does not report.
+std::string babic1990_summary_key(const std::string& paper_column);
+
 /// The directory of the shipped reference tables (data/reference).
 std::string default_reference_dir();
 

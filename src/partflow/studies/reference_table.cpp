@@ -32,6 +32,17 @@ double ReferenceTable::at(std::size_t row, const std::string& column) const {
                            "\" is not a number");
 }
 
+double ReferenceTable::half_unit(std::size_t row, const std::string& column) const {
+  at(row, column);  // a number, or the error naming the cell
+  const std::string& cell = text(row, column);
+  const auto exponent_at = cell.find_first_of("eE");
+  const std::string mantissa = cell.substr(0, exponent_at);
+  const int exponent = exponent_at == std::string::npos ? 0 : std::stoi(cell.substr(exponent_at + 1));
+  const auto point = mantissa.find('.');
+  const int decimals = point == std::string::npos ? 0 : static_cast<int>(mantissa.size() - point - 1);
+  return 0.5 * std::pow(10.0, exponent - decimals);
+}
+
 std::optional<std::size_t> ReferenceTable::row_of(double B, double C) const {
   for (std::size_t r = 0; r < size(); ++r)
     if (std::abs(at(r, "B") - B) < 1e-9 && std::abs(at(r, "C") - C) < 1e-9) return r;
@@ -52,6 +63,7 @@ ReferenceTable read_reference_table(const std::string& path) {
     std::string cell;
     std::vector<std::string> cells;
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (line.back() == ',') cells.emplace_back();  // a trailing empty cell
     if (t.columns.empty()) {
       t.columns = cells;
       continue;

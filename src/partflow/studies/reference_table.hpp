@@ -22,6 +22,9 @@ struct ReferenceTable {
   /// The number in a cell; throws naming the file, row and column if it is text.
   double at(std::size_t row, const std::string& column) const;
   const std::string& text(std::size_t row, const std::string& column) const;
+  /// Half a unit of the cell's last printed digit ("0.06" -> 0.005,
+  /// "2325" -> 0.5, "1.2e3" -> 50): the rounding a transcribed table carries.
+  double half_unit(std::size_t row, const std::string& column) const;
   /// The row whose B and C columns match (within 1e-9), if any.
   std::optional<std::size_t> row_of(double B, double C) const;
 };
