@@ -66,8 +66,7 @@ TEST(EnergyBalanceResidual, ErrorMatchesReplicaScatter) {
     // blocks), which the quadrature part inherits, hence 25%.
     std::printf("quadrature SD %.1f: mean SE / replica SD %.3f, ratio-of-means SE / SD %.2f\n", quadrature_sd, se / sd,
                 ratio_se / sd);
-    EXPECT_NEAR(se / sd, 1.0, 0.25) << "mean SE " << se << ", replica SD " << sd << ", ratio-of-means SE "
-                                   << ratio_se;
+    EXPECT_NEAR(se / sd, 1.0, 0.25) << "mean SE " << se << ", replica SD " << sd << ", ratio-of-means SE " << ratio_se;
     if (quadrature_sd < 1.0) {
       EXPECT_GT(ratio_se / sd, 2.0) << "the synthetic case no longer shows what the split is for";
     }
@@ -79,8 +78,7 @@ TEST(EnergyBalanceResidual, MeanIsTheRatioOfMeansMinusOne) {
   const auto s = synthetic(2000, 10.0, 0.5, rng);
   double tau = 0.0, gam = 0.0;
   for (std::size_t k = 0; k < s.dissipation.size(); ++k) tau += s.shear_stress[k], gam += s.dissipation[k];
-  EXPECT_NEAR(energy_balance_residual(s.shear_stress, s.dissipation, s.energy, s.strain).mean, tau / gam - 1.0,
-              1e-12);
+  EXPECT_NEAR(energy_balance_residual(s.shear_stress, s.dissipation, s.energy, s.strain).mean, tau / gam - 1.0, 1e-12);
 }
 
 }  // namespace

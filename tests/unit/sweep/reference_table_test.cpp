@@ -15,16 +15,15 @@ namespace {
 
 ReferenceTable table_of(const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / ("partflow_reference_" + std::to_string(::getpid()));
-  {
-    std::ofstream(path) << text;
-  }
+  { std::ofstream(path) << text; }
   ReferenceTable t = read_reference_table(path.string());
   std::filesystem::remove(path);
   return t;
 }
 
 TEST(ReferenceTable, HalfUnitOfTheLastPrintedDigit) {
-  const ReferenceTable t = table_of("# comment\nB,C,x\n0.01,0.5,0.06\n0.01,0.6,2325\n0.01,0.7,1.25e3\n0.01,0.8,26.55\n");
+  const ReferenceTable t =
+      table_of("# comment\nB,C,x\n0.01,0.5,0.06\n0.01,0.6,2325\n0.01,0.7,1.25e3\n0.01,0.8,26.55\n");
   EXPECT_DOUBLE_EQ(t.half_unit(0, "x"), 0.005);
   EXPECT_DOUBLE_EQ(t.half_unit(1, "x"), 0.5);
   EXPECT_DOUBLE_EQ(t.half_unit(2, "x"), 5.0);
