@@ -159,8 +159,10 @@ inline double largest_block_variance(const std::vector<double>& x, double xbar) 
 /// Mean, standard error, tau_int and n_eff of a time series (the windowed
 /// autocorrelation estimator with the block-level bound of the header
 /// comment). The name is kept from
-/// the block-averaging estimator it replaces.
-inline MeanEstimate block_average(const std::vector<double>& x) {
+/// the block-averaging estimator it replaces. `block_bound = false` leaves
+/// the bound out, for series known to have no slow tail and to be
+/// anticorrelated (the bound's b = 1 level floors tau_int at about 1).
+inline MeanEstimate block_average(const std::vector<double>& x, bool block_bound = true) {
   using namespace statistics_detail;
   MeanEstimate out;
   const std::size_t n = x.size();
@@ -188,7 +190,7 @@ inline MeanEstimate block_average(const std::vector<double>& x) {
   std::size_t window = 0;
   bool found = false;
   const double windowed = variance_of_mean(y, ybar, window, found);
-  const double var = std::max(windowed, largest_block_variance(y, ybar));
+  const double var = block_bound ? std::max(windowed, largest_block_variance(y, ybar)) : windowed;
   out.stderr_ = std::sqrt(var);
   out.window = window * bin;
   if (s2 > 0.0) {

@@ -70,8 +70,10 @@ inline MeanEstimate per_contact_average(const std::vector<double>& sum, const st
 /// sqrt(2) sd(E*) / Delta gamma (start and end states uncorrelated over a
 /// window much longer than E's correlation time; smaller otherwise, so
 /// conservative); q, the quadrature error of sampling a rough power signal,
-/// decorrelates within a few samples and its mean's error is the usual
-/// block_average one. The two add in quadrature; the denominator's error
+/// decorrelates within a few samples, anticorrelated at lag 1 (tau_int
+/// about 0.2), and has no slow tail, so its mean's error is the windowed
+/// estimate without the block-level bound (which would floor tau_int at 1
+/// and overstate the error 1.3x). The two add in quadrature; the denominator's error
 /// is second order because the numerator is near zero. Measured on 12
 /// seeds of the default case (400 strain): mean reported error 0.00141
 /// against a seed-to-seed SD of 0.00144 (chi^2 11.5 for 11 dof); the
@@ -100,7 +102,7 @@ inline MeanEstimate energy_balance_residual(const std::vector<double>& shear_str
   double energy_variance = 0.0;
   for (const double e : fluctuation_energy) energy_variance += (e - mean_energy) * (e - mean_energy);
   energy_variance /= static_cast<double>(n - 1);
-  const MeanEstimate q = block_average(quadrature);
+  const MeanEstimate q = block_average(quadrature, false);
   const double boundary = std::sqrt(2.0 * energy_variance) / span;
   MeanEstimate out = q;
   out.mean = r.mean;

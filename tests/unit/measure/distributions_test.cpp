@@ -17,7 +17,7 @@ namespace {
 
 using test_support::Body;
 
-constexpr int cells = 8;         // lattice sites per side
+constexpr int cells = 8;          // lattice sites per side
 constexpr double spacing = 1.25;  // lattice constant in diameters
 
 /// A lattice of `cells`^Dim unit disks/spheres with spacing a, site centres
@@ -58,10 +58,7 @@ void lattice_pair_correlation() {
     const double r1 = t.gr_r_over_d[b] - 0.01, r2 = t.gr_r_over_d[b] + 0.01;  // bins of 0.02 d
     const double shell = Dim == 2 ? pi * (r2 * r2 - r1 * r1) : 4.0 / 3.0 * pi * (r2 * r2 * r2 - r1 * r1 * r1);
     const auto in_bin = [&](double r) { return r1 <= r && r < r2; };
-    const int expected = in_bin(first)    ? first_count
-                         : in_bin(second) ? second_count
-                         : in_bin(third)  ? third_count
-                                          : 0;
+    const int expected = in_bin(first) ? first_count : in_bin(second) ? second_count : in_bin(third) ? third_count : 0;
     if (t.gr_r_over_d[b] < 2.0 * spacing - 0.05)
       EXPECT_NEAR(t.gr_g[b], expected / (density * shell), 1e-9) << Dim << "D, r = " << t.gr_r_over_d[b];
   }

@@ -61,12 +61,10 @@ TEST(EnergyBalanceResidual, ErrorMatchesReplicaScatter) {
     for (double x : residuals) mean += x / reps;
     for (double x : residuals) sd += (x - mean) * (x - mean);
     sd = std::sqrt(sd / (reps - 1));
-    // 300 replicas: the SD itself is known to about 4%. block_average is
-    // 10-17% conservative on white noise (the largest block level with >= 4
-    // blocks), which the quadrature part inherits, hence 25%.
+    // 300 replicas: the SD itself is known to about 4%; measured 0.99-1.08.
     std::printf("quadrature SD %.1f: mean SE / replica SD %.3f, ratio-of-means SE / SD %.2f\n", quadrature_sd, se / sd,
                 ratio_se / sd);
-    EXPECT_NEAR(se / sd, 1.0, 0.25) << "mean SE " << se << ", replica SD " << sd << ", ratio-of-means SE " << ratio_se;
+    EXPECT_NEAR(se / sd, 1.0, 0.2) << "mean SE " << se << ", replica SD " << sd << ", ratio-of-means SE " << ratio_se;
     if (quadrature_sd < 1.0) {
       EXPECT_GT(ratio_se / sd, 2.0) << "the synthetic case no longer shows what the split is for";
     }
