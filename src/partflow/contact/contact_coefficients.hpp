@@ -22,6 +22,7 @@ struct ContactCoefficients {
   FrictionLimit friction_limit = FrictionLimit::elastic;
   NormalSpring spring_form = NormalSpring::overlap;  // Babic eq 4 variants
   bool tensile_normal_force = true;
+  TorqueArm torque_arm = TorqueArm::radius;  // lever arm of the contact force for the torques
 };
 
 /// The run-time contact law with these coefficients.

@@ -41,6 +41,22 @@ enum class NormalSpring {
                 // k (delta - delta_onset), with delta_onset the overlap first detected
 };
 
+/// Where the contact force acts for the torques (contact.torque_arm; the
+/// order is that of its choices, io/config_keys.cpp).
+enum class TorqueArm {
+  radius,         // arm R_i n from i and -R_j n from j (Babic et al. 1990 eq 2's lever arm R;
+                  // LAMMPS gran/hooke/history)
+  contact_point,  // arm (R_i - delta/2) n and -(R_j - delta/2) n: the middle of the overlap
+                  // on the line of centres, one point for both particles (LAMMPS pair granular,
+                  // dist_to_contact = radi - 0.5 delta)
+};
+
+/// The length subtracted from each radius to form the torque arms, per unit
+/// overlap: 0 for TorqueArm::radius, 1/2 for TorqueArm::contact_point. A
+/// number rather than a branch, so that the kernel's torque line is the same
+/// for both (R - 0 delta = R exactly: the radius arm stays bit for bit).
+constexpr double arm_shift_per_overlap(TorqueArm a) { return a == TorqueArm::contact_point ? 0.5 : 0.0; }
+
 template <NormalLaw Normal>
 struct ContactLaw {
   Normal normal;
@@ -48,6 +64,12 @@ struct ContactLaw {
   SpringSlider tangential;
   NormalSpring spring_form = NormalSpring::overlap;
   bool tensile_normal_force = true;  // false: F_n = max(F_n, 0), no dashpot pull at separation
+  // The torque arms are R_i - arm_shift delta and R_j - arm_shift delta
+  // (arm_shift_per_overlap(TorqueArm)); the force kernel applies them.
+  double arm_shift = 0.0;
+
+  /// The length by which both torque arms are shorter than the radii at this overlap.
+  double torque_arm_shift(double overlap) const { return arm_shift * overlap; }
 
   /// sqrt(m_eff k) of a pair of reduced mass m_eff: both dashpots scale
   /// with it (ContactGeometry::damping_scale; the force driver caches it
@@ -82,7 +104,11 @@ struct ContactLaw {
                                         ? normal.elastic_energy(g.overlap, g.contact_diameter)
                                         : 0.5 * f * k * compression * compression;
     }
-    const double limit = tangential.limit == FrictionLimit::elastic ? spring_force : fn;
+    // The force that caps the tangential one (SpringSlider clips it at 0):
+    // Babic eq A22's spring part, the total, or the total's magnitude.
+    const double limit = tangential.limit == FrictionLimit::elastic ? spring_force
+                         : tangential.limit == FrictionLimit::total ? fn
+                                                                    : std::abs(fn);
     const Vec<Dim> ft = tangential.template evaluate<Measure>(g, f, limit, dt, spring, out);
     out.force = fn * g.normal + ft;
     return out;

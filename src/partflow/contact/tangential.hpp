@@ -8,9 +8,12 @@
 namespace partflow {
 
 /// Which normal force caps the tangential force, |F_t| <= mu F_lim.
+/// (The order is that of contact.friction_limit's choices, io/config_keys.cpp.)
 enum class FrictionLimit {
-  elastic,  // F_lim = spring part f k delta: Babic et al. 1990 eq A22 (mu K_n n)
-  total,    // F_lim = max(spring + dashpot, 0): LAMMPS' and most codes' choice
+  elastic,         // F_lim = max(spring part f k delta, 0): Babic et al. 1990 eq A22 (mu K_n n)
+  total,           // F_lim = max(spring + dashpot, 0): no friction while the dashpot pulls
+  total_absolute,  // F_lim = |spring + dashpot|: LAMMPS (pair granular Fncrit = fabs(Fntot),
+                   // gran/hooke/history fn = xmu fabs(ccel r)); tensile contacts keep friction
 };
 
 struct SpringSlider {

@@ -49,6 +49,7 @@ struct ContactConfig {
   std::optional<double> exponent;
   bool incremental_normal_spring = false;  // normal_spring = "incremental" (Babic eq 4)
   bool tensile_normal_force = true;
+  TorqueArm torque_arm = TorqueArm::radius;
 };
 
 struct RunSection {

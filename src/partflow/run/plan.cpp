@@ -46,6 +46,7 @@ RunPlan derive_plan(const RunConfig& c, double lightest_mass) {
   k.friction_limit = c.contact.friction_limit;
   k.spring_form = c.contact.incremental_normal_spring ? NormalSpring::incremental : NormalSpring::overlap;
   k.tensile_normal_force = c.contact.tensile_normal_force;
+  k.torque_arm = c.contact.torque_arm;
   k.damping_ratio = damping_ratio_from_restitution(c.contact.restitution);
   d.damping_coefficient = 2.0 * k.damping_ratio * std::sqrt(0.5 * d.mass * k.stiffness);
   // Babic eq 8 / Campbell eq 2.2 with the reduced mass m_eff = m/2 of an equal pair.

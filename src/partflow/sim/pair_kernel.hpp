@@ -24,12 +24,15 @@ namespace partflow {
 
 /// Per-pair force output of the force pass: read back for partners owned by
 /// another thread, for snapshots and for checkpoints. Both
-/// torques follow from one vector: the arm of i is R_i n and that of j is
-/// -R_j n, so T_i = R_i n x (-F) = R_i (F x n) and T_j = R_j (F x n).
+/// torques follow from one vector: the arm of i is a_i n and that of j is
+/// -a_j n, so T_i = a_i n x (-F) = a_i (F x n) and T_j = a_j (F x n), with
+/// a = R (contact.torque_arm = "radius") or a = R - delta/2 ("contact_point";
+/// ContactLaw::torque_arm_shift).
 template <int Dim>
 struct PairForce {
-  Vec<Dim> on_partner;          // force F on j; -F acts on i
-  Spin<Dim> torque_per_radius;  // F x n: the torque on either particle is its radius times this
+  Vec<Dim> on_partner;  // force F on j; -F acts on i
+  // The torque on j divided by R_j: (a_j / R_j) F x n (= F x n for the radius arm).
+  Spin<Dim> torque_per_radius;
 };
 
 /// What the force pass counts besides forces (one per thread, merged).
@@ -57,6 +60,7 @@ struct ContactBatch {
   alignas(64) double force[Dim][capacity];  // on j
   alignas(64) double torque_per_radius[spin][capacity];
   alignas(64) double overlap_ratio[capacity];  // overlap / contact diameter
+  alignas(64) double arm_shift[capacity];      // R - torque arm, the same for i and j (0 for the radius arm)
   ContactForce<Dim> measured[capacity];        // sampling steps only
 };
 
@@ -112,6 +116,7 @@ template <bool Measure, int Dim, class Law>
 [[gnu::always_inline]] inline void run_batch(const PairKernelArrays<Dim>& a, const Law& law, ContactBatch<Dim>& b,
                                              int count, std::uint32_t owned_end, ForceTally& tally) {
   const double* const radius = a.radius;
+  const double* const inverse_radius = a.inverse_radius;
   const std::uint32_t* const first = a.first;
   const std::uint32_t* const partner = a.partner;
   auto* const history = a.history;
@@ -143,6 +148,7 @@ template <bool Measure, int Dim, class Law>
     }
     for (int d = 0; d < S; ++d) b.torque_per_radius[d][c] = t[d];
     b.overlap_ratio[c] = g.overlap * b.inverse_diameter[c];
+    b.arm_shift[c] = law.torque_arm_shift(g.overlap);
     if constexpr (Measure) b.measured[c] = cf;
   }
   // Stage 3, in pair order.
@@ -154,7 +160,15 @@ template <bool Measure, int Dim, class Law>
       history[k].tangential_spring[d] = b.spring[d][c];
       out.on_partner[d] = b.force[d][c];
     }
-    for (int d = 0; d < S; ++d) out.torque_per_radius[d] = b.torque_per_radius[d][c];
+    // Torque arms a = R - shift (PairForce); with the radius arm shift = 0,
+    // so R - 0 and 1 - 0 / R are exact and the torques are R (F x n) bit for bit.
+    const double shift = b.arm_shift[c];
+    const double partner_arm_over_radius = 1.0 - shift * inverse_radius[j];
+    Spin<Dim> t;
+    for (int d = 0; d < S; ++d) {
+      t[d] = b.torque_per_radius[d][c];
+      out.torque_per_radius[d] = partner_arm_over_radius * t[d];
+    }
     tally.max_overlap = std::max(tally.max_overlap, b.overlap_ratio[c]);
     if constexpr (Measure) {
       Vec<Dim> r;
@@ -162,7 +176,7 @@ template <bool Measure, int Dim, class Law>
       pair_sample[k] = PairSample<Dim>{r, b.radius_sum[c], b.measured[c], now - history[k].contact_start, true};
     }
     force[i] -= out.on_partner;
-    torque[i] += radius[i] * out.torque_per_radius;
+    torque[i] += (radius[i] - shift) * t;
     // A partner owned by a later thread takes the force from the buffer
     // after the pass (Simulation::compute_forces); with one thread every
     // partner is owned.

@@ -5,13 +5,15 @@
 // sqrt(delta/d)) and the power law (f = (delta/d)^(n-1), Campbell 2002 eq
 // 6.3), with d the harmonic contact diameter. Also the i <-> j
 // antisymmetry, the Measure = true/false equality, both friction limits,
-// the incremental normal spring, tensile_normal_force = false and the
-// tangential dashpot.
+// the incremental normal spring, tensile_normal_force = false, the
+// tangential dashpot and the torque-arm shift the kernel applies.
 #include "partflow/contact/contact_law.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "partflow/contact/contact_coefficients.hpp"
 
 namespace partflow {
 namespace {
@@ -236,8 +238,22 @@ TEST(ContactLaw, NonTensileNormalForceIsClampedAtZero) {
     EXPECT_TRUE(out.sliding);
     expect_vec_near(out.force, out.normal_force * n, 1e-12 * spec.k);
   }
+  {
+    // The same contact under LAMMPS' cap mu |F_n|: it keeps a tangential
+    // force mu |k delta - C_n v_n| (= 26) along the trial direction -t (the
+    // spring 1e-2 t alone would carry 80).
+    spec.limit = FrictionLimit::total_absolute;
+    Vec<2> spring = 1e-2 * t;
+    const double cap = spec.friction * std::abs(spec.k * delta - cn * v_n);
+    ASSERT_LT(cap, spec.tangential_ratio * spec.k * norm(spring));
+    const auto out = make_law(LinearSpring{spec.k}, spec).evaluate<true>(g, dt, spring);
+    EXPECT_TRUE(out.sliding);
+    expect_vec_near(out.force - out.normal_force * n, -cap * t, 1e-12 * spec.k);
+    EXPECT_NEAR(out.tangential_force, cap, 1e-12 * spec.k);
+    expect_vec_near(spring, (cap / (spec.tangential_ratio * spec.k)) * t, 1e-15);
+  }
   spec.tensile = false;
-  for (FrictionLimit limit : {FrictionLimit::elastic, FrictionLimit::total}) {
+  for (FrictionLimit limit : {FrictionLimit::elastic, FrictionLimit::total, FrictionLimit::total_absolute}) {
     spec.limit = limit;
     Vec<2> spring = 1e-3 * t;
     const auto out = make_law(LinearSpring{spec.k}, spec).evaluate<true>(g, dt, spring);
@@ -302,7 +318,8 @@ TEST(ContactLaw, StoredSpringIsRotatedIntoTheTangentPlaneKeepingItsLength) {
 }
 
 /// The Coulomb limit |F_t| <= mu F_lim with F_lim the spring part f k delta
-/// (elastic, Babic eq A22) or max(F_n, 0) with the dashpot (total). With
+/// (elastic, Babic eq A22), max(F_n, 0) with the dashpot (total) or |F_n|
+/// (total_absolute, the same as total here since F_n > 0). With
 /// e < 1 and the pair approaching, F_n > f k delta: a trial force between
 /// the two caps slides under the elastic limit and sticks under the total
 /// one; receding, the reverse. Sliding puts the force at the cap along the
@@ -321,13 +338,14 @@ void friction_limits(const Normal& normal, double f) {
     const double trial = spec.friction * 0.5 * (elastic + total);  // between the two caps
     const Vec<Dim> s0 = (-trial / ks) * t;                         // spring that alone carries the trial force along +t
     const auto g = geometry<Dim>(n, delta, v_n * n, m_eff, k, d);
-    for (FrictionLimit limit : {FrictionLimit::elastic, FrictionLimit::total}) {
+    ASSERT_GT(total, 0.0);
+    for (FrictionLimit limit : {FrictionLimit::elastic, FrictionLimit::total, FrictionLimit::total_absolute}) {
       spec.limit = limit;
       Vec<Dim> spring = s0;
       const auto out = make_law(normal, spec).template evaluate<true>(g, dt, spring);
       const double cap = spec.friction * (limit == FrictionLimit::elastic ? elastic : total);
       const Vec<Dim> ft = out.force - out.normal_force * n;
-      SCOPED_TRACE(limit == FrictionLimit::elastic ? "elastic limit" : "total limit");
+      SCOPED_TRACE(::testing::Message() << "limit " << static_cast<int>(limit));
       EXPECT_EQ(out.sliding, trial > cap);
       const double expected = std::min(trial, cap);
       expect_vec_near(ft, expected * t, 1e-12 * trial);
@@ -367,6 +385,25 @@ TEST(ContactLaw, SlidingForceIsAtTheCapAlongTheTrialDirection) {
   expect_vec_near(spring, (cap / (f * spec.tangential_ratio * spec.k)) * t, 1e-15);
 }
 
+TEST(ContactLaw, TorqueArmShiftFromTheCoefficients) {
+  // contact.torque_arm reaches the law through make_contact_law: the arms
+  // are R - shift with shift = delta/2 at the contact point (LAMMPS pair
+  // granular) and exactly 0 for the radius arm, every law. The kernel's use
+  // of it is tested in oblique_collision_test.cpp and sim/thread_split_test.cpp.
+  for (NormalModel model : {NormalModel::linear, NormalModel::hertz, NormalModel::power}) {
+    ContactCoefficients c;
+    c.model = model;
+    c.stiffness = 1e4;
+    c.exponent = 1.3;
+    for (TorqueArm arm : {TorqueArm::radius, TorqueArm::contact_point}) {
+      c.torque_arm = arm;
+      const double expected = arm == TorqueArm::contact_point ? 0.5 * 0.037 : 0.0;
+      std::visit([&](const auto& law) { EXPECT_EQ(law.torque_arm_shift(0.037), expected) << to_string(model); },
+                 make_contact_law(c));
+    }
+  }
+}
+
 // ------------------------------------------------------------------ symmetries
 
 /// Seen from j, the same contact gives the opposite force on the partner
@@ -378,7 +415,7 @@ void symmetries(const Normal& normal) {
   spec.tangential_damping = 0.2;
   const Vec<Dim> n = direction_a<Dim>(), t = direction_t<Dim>();
   for (double vt : {0.2, 30.0}) {
-    for (FrictionLimit limit : {FrictionLimit::elastic, FrictionLimit::total}) {
+    for (FrictionLimit limit : {FrictionLimit::elastic, FrictionLimit::total, FrictionLimit::total_absolute}) {
       spec.limit = limit;
       const auto law = make_law(normal, spec);
       SCOPED_TRACE(::testing::Message() << Dim << "D, v_t = " << vt << ", limit " << static_cast<int>(limit));
