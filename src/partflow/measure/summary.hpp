@@ -74,9 +74,9 @@ inline MeanEstimate per_contact_average(const std::vector<double>& sum, const st
 /// about 0.2), and has no slow tail, so its mean's error is the windowed
 /// estimate without the block-level bound (which would floor tau_int at 1
 /// and overstate the error 1.3x). The two add in quadrature; the denominator's error
-/// is second order because the numerator is near zero. Measured on 12
-/// seeds of the default case (400 strain): mean reported error 0.00141
-/// against a seed-to-seed SD of 0.00144 (chi^2 11.5 for 11 dof); the
+/// is second order because the numerator is near zero. Measured on 32
+/// seeds of the default case (400 strain): mean reported error 0.0011
+/// against a seed-to-seed SD of 0.0012 (chi^2 34.2 for 31 dof); the
 /// ratio-of-means error was 0.0130.
 inline MeanEstimate energy_balance_residual(const std::vector<double>& shear_stress,
                                             const std::vector<double>& dissipation,
