@@ -1,4 +1,6 @@
 // partflow command line: `partflow run`, `partflow --version`.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
@@ -17,6 +19,7 @@
 #include "partflow/cli/progress.hpp"
 #include "partflow/cli/sweep_command.hpp"
 #include "partflow/io/config.hpp"
+#include "partflow/io/config_keys.hpp"
 #include "partflow/io/output.hpp"
 #include "partflow/io/summary_reader.hpp"
 #include "partflow/run/prepare.hpp"
@@ -48,23 +51,52 @@ int run_command(RunOptions o) {
   const bool resume = !o.resume_dir.empty();
   if (resume) o.out_dir = o.resume_dir;
   partflow::RunConfig cfg;
+  partflow::RunControl control;
+  const auto holds_run = [](const fs::path& d) {
+    return fs::exists(d / "summary.json") || fs::exists(partflow::checkpoint_path(d.string())) ||
+           fs::exists(d / "run.json");
+  };
   try {
     if (resume) {
-      if (!o.config_path.empty() || !o.sets.empty())
+      if (!o.config_path.empty())
         throw partflow::ConfigError("--resume " + o.out_dir +
                                     ": continues with the configuration stored in the "
-                                    "checkpoint; give no CONFIG or --set with it");
-      if (!fs::exists(partflow::checkpoint_path(o.out_dir)))
+                                    "checkpoint; give no CONFIG with it");
+      // --set with --resume extends the run: only the run length may change.
+      for (const std::string& set : o.sets) {
+        const std::string key = set.substr(0, set.find('='));
+        if (key != "run.strain" && key != "run.steps")
+          throw partflow::ConfigError("--resume " + o.out_dir + ": --set " + set +
+                                      ": only run.strain or run.steps may be given with --resume (to extend the "
+                                      "run); the rest of the configuration is the checkpoint's");
+      }
+      if (!fs::exists(partflow::checkpoint_path(o.out_dir))) {
+        if (fs::exists(fs::path(o.out_dir) / "run.json"))
+          throw partflow::ConfigError("--resume " + o.out_dir +
+                                      ": the run there stopped before its first checkpoint (see run.json); start it "
+                                      "again with --force --out " +
+                                      o.out_dir + " and the same configuration (config.toml)");
         throw partflow::ConfigError("--resume " + o.out_dir +
                                     ": no checkpoint.bin there (was the run started with this "
                                     "--out?)");
+      }
       std::ifstream in(fs::path(o.out_dir) / "summary.json");
-      if (in && nlohmann::json::parse(in, nullptr, false).value("complete", false))
-        throw partflow::ConfigError("--resume " + o.out_dir + ": the run there is already complete (summary.json)");
-      cfg = partflow::load_config(partflow::checkpoint_config(o.out_dir), partflow::checkpoint_path(o.out_dir), {});
+      if (in && nlohmann::json::parse(in, nullptr, false).value("complete", false) && o.sets.empty())
+        throw partflow::ConfigError("--resume " + o.out_dir +
+                                    ": the run there is already complete (summary.json); to extend it give a "
+                                    "longer run, e.g. --resume " +
+                                    o.out_dir + " --set run.strain=...");
+      control.checkpoint_config = partflow::checkpoint_config(o.out_dir);
+      cfg = partflow::load_config(control.checkpoint_config, partflow::checkpoint_path(o.out_dir), o.sets);
     } else {
       cfg = o.config_path.empty() ? partflow::load_config(partflow::default_config_toml(), "<built-in default>", o.sets)
                                   : partflow::load_config_file(o.config_path, o.sets);
+      // The start file by its absolute path, so that config.toml and the
+      // checkpoint (--resume) find it from any working directory.
+      if (!cfg.run.initial_file.empty() && fs::path(cfg.run.initial_file).is_relative()) {
+        cfg.run.initial_file = fs::absolute(cfg.run.initial_file).lexically_normal().string();
+        cfg.resolved_toml = partflow::config_keys::resolved_toml(cfg);
+      }
     }
   } catch (const partflow::ConfigError& e) {
     std::cerr << "partflow: error: " << e.what() << "\n";
@@ -77,21 +109,22 @@ int run_command(RunOptions o) {
   // that repeating a command never trips over an earlier result.
   if (!resume && !o.out_given && !o.force) {
     const std::string base = o.out_dir;
-    for (int k = 2;
-         fs::exists(fs::path(o.out_dir) / "summary.json") || fs::exists(partflow::checkpoint_path(o.out_dir)); ++k)
-      o.out_dir = base + "-" + std::to_string(k);
+    for (int k = 2; holds_run(o.out_dir); ++k) o.out_dir = base + "-" + std::to_string(k);
   }
   const std::string& out_dir = o.out_dir;
   std::error_code ec;
   if (!resume && !o.force) {
-    if (fs::exists(fs::path(out_dir) / "summary.json") || fs::exists(partflow::checkpoint_path(out_dir))) {
+    if (holds_run(out_dir)) {
       std::cerr << "partflow: error: --out " << out_dir
-                << ": the directory already holds a run (summary.json or checkpoint.bin); choose another --out, pass "
-                   "--resume "
+                << ": the directory already holds a run (summary.json, checkpoint.bin or run.json); choose another "
+                   "--out, pass --resume "
                 << out_dir << " to continue an unfinished one, or --force to overwrite it\n";
       return exit_bad_input;
     }
   }
+  // --force: a clean start. What partflow wrote there is removed (snapshots
+  // and picture included); other files are left alone (docs/reliability.md).
+  if (!resume && o.force && fs::is_directory(out_dir)) partflow::remove_run_outputs(out_dir);
   const bool quiet = o.quiet;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir)) {
@@ -118,7 +151,6 @@ int run_command(RunOptions o) {
     };
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    partflow::RunControl control;
     control.resume = resume;
     control.stop_at_step = o.stop_at_step;
     control.interrupted = &interrupted;
@@ -187,6 +219,14 @@ int run_command(RunOptions o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Passive OpenMP waiting unless the user chose (docs/performance.md): a
+  // spinning barrier on a machine whose cores are busy made 2 threads 3x
+  // slower than one (N = 5000 on 2 busy cores: 1 thread 1.6 s, 2 spinning
+  // 4.9 s, 2 passive 1.3 s). The OpenMP runtime reads OMP_WAIT_POLICY when it
+  // is loaded, before main, so partflow re-executes itself once with it set;
+  // if that fails it goes on with the runtime's default.
+  if (!std::getenv("OMP_WAIT_POLICY") && ::setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
+    ::execv("/proc/self/exe", argv);
   CLI::App app{
       "partflow: homogeneous simple-shear DEM of disks (2D) and spheres (3D) with Lees-Edwards images.\n"
       "Measures stresses and structure in the scalings of Babic, Shen & Shen (1990) and Campbell (2002).\n\n"
@@ -219,7 +259,22 @@ int main(int argc, char** argv) {
                   "bit-identical to an uninterrupted run)");
   run->add_flag("--force", ro.force, "overwrite an output directory that holds another run");
   run->add_flag("--quiet,-q", ro.quiet, "no start-up report or progress on stderr");
-  run->add_option("--threads,-t", ro.threads, "OpenMP threads (default: run.threads, else all cores)");
+  run->add_option("--threads,-t", ro.threads, "OpenMP threads, 0 or 1..1024 (default: run.threads, else all cores)")
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            // As run.threads (io/config_keys.cpp): 0 = all cores, else 1..1024.
+            std::size_t used = 0;
+            long n = -1;
+            try {
+              n = std::stol(v, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            if (used != v.size() || n < 0 || n > 1024)
+              return "value " + v + " is out of range: 0 (all cores, or OMP_NUM_THREADS) or 1..1024";
+            return "";
+          },
+          "0..1024", "threads"));
   run->add_option("--stop-at-step", ro.stop_at_step, "checkpoint and stop after this step, as an interruption would")
       ->group("");
 

@@ -17,7 +17,7 @@ namespace partflow {
 using CheckpointError = ByteStreamError;
 
 /// First bytes of every checkpoint; the number changes with the format.
-inline constexpr std::uint64_t checkpoint_magic = 0x33544b5043464c50ULL;  // "PLFCPKT3"
+inline constexpr std::uint64_t checkpoint_magic = 0x34544b5043464c50ULL;  // "PLFCPKT4"
 
 /// Write the stream to `path` durably (see above).
 void write_checkpoint(const std::string& path, const ByteWriter& w);

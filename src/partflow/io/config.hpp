@@ -62,6 +62,9 @@ struct RunSection {
   double grow_strain = 1.0;
   std::string initial_file;
   int threads = 0;
+  // Largest overlap (fraction of the pair diameter) a file start may hold;
+  // unset: follows the stiffness (run/prepare.cpp, initial_overlap_limit).
+  std::optional<double> initial_max_overlap;
 };
 
 struct OutputConfig {

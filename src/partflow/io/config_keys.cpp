@@ -118,6 +118,10 @@ const std::vector<Key> table = {
      "CSV of particles (needs system.box) or a partflow HDF5 snapshot (.h5); only with initial = \"file\""},
     {"run", "threads", &at<run, &RunSection::threads>, between(0, 1024),
      "0 (all cores) or 1..1024", "-", "OpenMP threads; 0 = all cores (or OMP_NUM_THREADS)"},
+    {"run", "initial_max_overlap", &at<run, &RunSection::initial_max_overlap>, above_up_to(0, 0.5),
+     "0 < initial_max_overlap <= 0.5 (fraction of the pair diameter)", "-",
+     "largest overlap a file start may hold, as a fraction of the pair diameter",
+     "40 x the peak overlap of a binary collision at gammadot d (from B, k_star and the model), within 0.05..0.5"},
     // [output]
     {"output", "sample_interval", &at<out, &OutputConfig::sample_interval>, above(0),
      "sample_interval > 0 (strain between samples)", "strain", "strain between samples of the time series"},

@@ -2,13 +2,16 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
 #include "partflow/io/atomic_file.hpp"
+#include "partflow/io/config_keys.hpp"
 #include "partflow/io/hdf5.hpp"
 #include "partflow/version.hpp"
 
@@ -59,7 +62,15 @@ nlohmann::json summary_json(const RunConfig& c, const RunPlan& d, const Summary&
   s["partflow_version"] = version_string();
   s["complete"] = info.complete;
   s["steps"] = info.steps;
-  s["wall_time_s"] = info.wall_seconds;
+  // Wall time and thread-seconds over every segment (a resumed run adds its
+  // earlier segments'); threads: those of the last segment.
+  double wall = info.segments.empty() ? info.wall_seconds : 0.0;
+  double thread_seconds = info.segments.empty() ? info.wall_seconds * info.threads : 0.0;
+  for (const auto& seg : info.segments) {
+    wall += seg.value("wall_time_s", 0.0);
+    thread_seconds += seg.value("wall_time_s", 0.0) * seg.value("threads", 1);
+  }
+  s["wall_time_s"] = wall;
   s["threads"] = info.threads;
   s["particles"] = info.particles;
   s["box"] = info.box;
@@ -72,7 +83,10 @@ nlohmann::json summary_json(const RunConfig& c, const RunPlan& d, const Summary&
                      {"host", info.host},
                      {"command_line", info.command_line},
                      {"threads", info.threads},
-                     {"git_commit", build_info::git_commit}};
+                     {"git_commit", build_info::git_commit},
+                     {"thread_seconds", thread_seconds},
+                     {"omp_wait_policy", info.omp_wait_policy},
+                     {"segments", info.segments}};
   s["solid_fraction"] = info.solid_fraction;
   s["seed"] = c.run.seed;
   s["derived"] = {{"mass", d.mass},
@@ -152,12 +166,41 @@ void write_timeseries_h5(const std::string& path, const TimeSeries& ts, const Sp
   });
 }
 
-void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohmann::json& summary, const TimeSeries& ts,
-                       const Spectrum& spectrum) {
-  write_file_atomic(dir, "config.toml", c.resolved_toml);
-  write_timeseries_h5((std::filesystem::path(dir) / "timeseries.h5").string(), ts, spectrum);
-  // summary.csv: one row: `complete`, the input parameters (config.<section>.<key>)
-  // and the averaged quantities with dotted names, each followed by its .stderr.
+namespace {
+
+/// summary.json with the quantities every run reports in some model or
+/// dimension added as nulls, so that summary.csv has the same columns for
+/// every model (linear, hertz, power) in 2D and 3D: each tensor gets its
+/// six 3D components, and the elastic-unit stress (linear only) mirrors
+/// the inertial one. tests/unit/cli/restart_test.cpp compares the headers.
+nlohmann::json with_every_column(nlohmann::json s) {
+  static const std::vector<std::string> comps = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  const auto is_value = [](const nlohmann::json& j) { return j.is_object() && j.contains("mean"); };
+  const nlohmann::json missing = {{"mean", nullptr}, {"stderr", nullptr}};
+  std::function<void(nlohmann::json&)> complete = [&](nlohmann::json& j) {
+    if (!j.is_object() || is_value(j)) return;
+    const bool tensor = j.contains("xx") && j.contains("xy") && is_value(j["xx"]);
+    if (tensor)
+      for (const auto& c : comps)
+        if (!j.contains(c)) j[c] = missing;
+    for (auto& [key, child] : j.items())
+      if (key != "config" && key != "derived" && key != "build" && key != "distributions") complete(child);
+  };
+  complete(s);
+  if (s.contains("stress") && s["stress"].contains("inertial") && !s["stress"].contains("elastic")) {
+    s["stress"]["elastic"] = s["stress"]["inertial"];
+    for (auto& [key, v] : s["stress"]["elastic"].items()) v = missing;
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string summary_csv(const nlohmann::json& summary_in) {
+  const nlohmann::json summary = with_every_column(summary_in);
+  // One row: `complete`, every configuration key (config.<section>.<key>,
+  // empty where the run did not set it), the derived record and the
+  // averaged quantities with dotted names, each followed by its .stderr.
   std::ostringstream header, row;
   row.precision(10);
   bool first = true;
@@ -171,14 +214,22 @@ void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohman
       row << (v.get<bool>() ? "true" : "false");
     else if (v.is_string())
       row << '"' << v.get<std::string>() << '"';
+    else if (v.is_array()) {
+      row << '"';
+      for (std::size_t k = 0; k < v.size(); ++k) row << (k ? " " : "") << v[k].get<double>();
+      row << '"';
+    }
   };
   cell("complete", summary["complete"]);
-  std::function<void(const nlohmann::json&, const std::string&)> inputs = [&](const nlohmann::json& j,
-                                                                              const std::string& prefix) {
-    if (!j.is_object()) return cell(prefix, j);
-    for (auto it = j.begin(); it != j.end(); ++it) inputs(it.value(), prefix + "." + it.key());
-  };
-  inputs(summary["config"], "config");
+  for (const char* key : {"particles", "solid_fraction", "steps"})
+    cell(key, summary.contains(key) ? summary[key] : nlohmann::json());
+  const nlohmann::json& config = summary.contains("config") ? summary["config"] : nlohmann::json::object();
+  for (const auto& k : config_keys::keys()) {
+    const bool has = config.contains(k.section) && config[k.section].contains(k.name);
+    cell("config." + k.dotted(), has ? config[k.section][k.name] : nlohmann::json());
+  }
+  if (summary.contains("derived"))
+    for (const auto& [key, v] : summary["derived"].items()) cell("derived." + key, v);
   std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& j,
                                                                             const std::string& prefix) {
     if (j.is_object() && j.contains("mean") && j.contains("stderr")) {
@@ -192,7 +243,31 @@ void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohman
           walk(it.value(), prefix.empty() ? it.key() : prefix + "." + it.key());
   };
   walk(summary, "");
-  write_file_atomic(dir, "summary.csv", header.str() + "\n" + row.str() + "\n");
+  return header.str() + "\n" + row.str() + "\n";
+}
+
+void remove_run_outputs(const std::string& dir) {
+  namespace fs = std::filesystem;
+  // What partflow writes into a run directory (docs/outputs.md), and the
+  // temporaries DIR/.NAME.tmp... of io/atomic_file.
+  static const std::vector<std::string> owned = {
+      "summary.json", "summary.csv",  "timeseries.h5", "config.toml",    "checkpoint.bin",    "run.json",
+      "snapshots",    "snapshots.h5", "snapshots.xmf", "snapshots.dump", "configuration.png", "diagnostic"};
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    bool ours = std::find(owned.begin(), owned.end(), name) != owned.end();
+    for (const auto& o : owned)
+      if (name.rfind("." + o + ".tmp", 0) == 0) ours = true;
+    if (ours) fs::remove_all(e.path());
+  }
+}
+
+void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohmann::json& summary, const TimeSeries& ts,
+                       const Spectrum& spectrum) {
+  write_file_atomic(dir, "config.toml", c.resolved_toml);
+  write_timeseries_h5((std::filesystem::path(dir) / "timeseries.h5").string(), ts, spectrum);
+  write_file_atomic(dir, "summary.csv", summary_csv(summary));
   write_file_atomic(dir, "summary.json", summary.dump(2) + "\n");  // last: its presence marks a finished run
 }
 

@@ -28,7 +28,12 @@ struct RunInfo {
   double solid_fraction = 0.0;  // of the particles actually run (final sizes), also for file starts
   std::string started;          // UTC time the run (this segment) started, ISO 8601
   std::string host;
-  std::string command_line;  // as the CLI received it; empty when run as a library
+  std::string command_line;     // as the CLI received it; empty when run as a library
+  std::string omp_wait_policy;  // OMP_WAIT_POLICY as the run saw it (the CLI defaults it to passive)
+  // Every segment of the run (the first start and each --resume), oldest
+  // first, as DIR/run.json records them: start/end step and strain, wall
+  // time, threads, command line, host. Empty: this one segment only.
+  nlohmann::json segments = nlohmann::json::array();
 };
 
 /// summary.json as a document: the typed summary (measure/summary), the
@@ -42,6 +47,15 @@ nlohmann::json distributions_json(const DistributionTables& t);
 
 /// Write text to dir/name atomically (temporary file, flush, rename).
 void write_file_atomic(const std::string& dir, const std::string& name, const std::string& text);
+
+/// summary.csv of a summary.json document: a header row and one row, with
+/// the same columns for every model and dimension (docs/outputs.md).
+std::string summary_csv(const nlohmann::json& summary);
+
+/// Remove what partflow writes in a run directory (`partflow run --force`):
+/// summary, time series, config, checkpoint, run.json, snapshots, picture,
+/// diagnostics and their temporaries. Other files are left untouched.
+void remove_run_outputs(const std::string& dir);
 
 /// Write summary.json, summary.csv, config.toml and timeseries.h5 into dir.
 void write_run_outputs(const std::string& dir, const RunConfig& c, const nlohmann::json& summary, const TimeSeries& ts,

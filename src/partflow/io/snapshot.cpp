@@ -33,6 +33,50 @@ SnapshotWriter::SnapshotWriter(std::string dir) : dir_(std::move(dir)) {
   fs::create_directories(d / "snapshots");
 }
 
+SnapshotWriter::SnapshotWriter(std::string dir, ByteReader& r) : dir_(std::move(dir)) {
+  const fs::path d(dir_);
+  dimension_ = static_cast<int>(r.value<std::int64_t>());
+  last_step_ = r.value<std::int64_t>();
+  const auto dump_bytes = r.value<std::uint64_t>();
+  const auto n = r.value<std::uint64_t>();
+  if (n > (1u << 30)) r.fail("snapshot count");
+  for (std::uint64_t k = 0; k < n; ++k) {
+    XdmfSnapshot e;
+    e.name = r.text();
+    e.time = r.value<double>();
+    e.particles = r.value<std::uint64_t>();
+    e.contacts = r.value<std::uint64_t>();
+    entries_.push_back(std::move(e));
+  }
+  fs::create_directories(d / "snapshots");
+  // Later snapshots than the checkpoint's: the run repeats those steps.
+  for (std::size_t k = entries_.size();; ++k) {
+    const fs::path later = d / "snapshots" / (snapshot_name(k) + ".h5");
+    if (!fs::exists(later)) break;
+    fs::remove(later);
+  }
+  const fs::path dump = d / "snapshots.dump";
+  if (fs::exists(dump) && fs::file_size(dump) > dump_bytes) fs::resize_file(dump, dump_bytes);
+  if (!entries_.empty()) {
+    write_index();
+    write_file_atomically(d / "snapshots.xmf", xdmf_series(entries_), snapshot_durability);
+  }
+}
+
+void SnapshotWriter::save(ByteWriter& w) const {
+  const fs::path dump = fs::path(dir_) / "snapshots.dump";
+  w.value<std::int64_t>(dimension_);
+  w.value<std::int64_t>(last_step_);
+  w.value<std::uint64_t>(fs::exists(dump) ? fs::file_size(dump) : 0);
+  w.value<std::uint64_t>(entries_.size());
+  for (const auto& e : entries_) {
+    w.text(e.name);
+    w.value<double>(e.time);
+    w.value<std::uint64_t>(e.particles);
+    w.value<std::uint64_t>(e.contacts);
+  }
+}
+
 template <int Dim>
 void SnapshotWriter::write(const SnapshotFrame<Dim>& frame) {
   if (frame.step == last_step_) return;

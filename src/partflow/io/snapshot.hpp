@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "partflow/box/lees_edwards_box.hpp"
+#include "partflow/core/byte_stream.hpp"
 #include "partflow/core/vec.hpp"
 #include "partflow/io/xdmf.hpp"
 #include "partflow/particles/particle_data.hpp"
@@ -47,6 +48,16 @@ class SnapshotWriter {
   /// Starts a new series in `dir` (which must exist): removes the snapshot
   /// files of an earlier run there (snapshots/, snapshots.h5, .xmf, .dump).
   explicit SnapshotWriter(std::string dir);
+
+  /// Continues the series in `dir` as save() recorded it at a checkpoint
+  /// (`partflow run --resume`): numbering, index, XDMF and dump go on from
+  /// there; snapshots written after that checkpoint (by a run killed later)
+  /// are dropped, and the resumed run writes them again.
+  SnapshotWriter(std::string dir, ByteReader& checkpoint);
+
+  /// The series so far, for a checkpoint: the entries, the last step and
+  /// the length of the append-only dump.
+  void save(ByteWriter& w) const;
 
   /// Write `frame` as the next snapshot. A second call at the same step is
   /// ignored (the end of a run that falls on the interval).

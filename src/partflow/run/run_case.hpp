@@ -34,6 +34,10 @@ struct RunControl {
   std::int64_t stop_at_step = 0;  // > 0: checkpoint and stop after this step, as if interrupted
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by SIGINT/SIGTERM: checkpoint and stop
   std::string command_line;                                 // recorded in summary.json (provenance)
+  // With resume: the resolved configuration the checkpoint holds, when it
+  // differs from the run's (a finished run extended to a longer run length);
+  // empty: the same.
+  std::string checkpoint_config;
 };
 
 /// The checkpoint file of a run directory.

@@ -96,8 +96,9 @@ TEST(Cli, InitialFileErrorsAreReported) {
     std::ofstream(cfg) << "[system]\nbox = [10.0, 10.0]\n[contact]\nstiffness = 1e4\n[run]\nsteps = 10\n"
                        << "initial = \"file\"\ninitial_file = \"" << csv.string() << "\"\n";
   };
-  // Overlapping particles (by 20% of a diameter) are refused, naming both.
-  write_case("x,y,vx,vy,wz,diameter\n1.0,1.0,0,0,0,1.0\n1.8,1.0,0,0,0,1.0\n");
+  // Overlapping particles (by 40% of a diameter, beyond the default limit of
+  // 0.25 for this stiffness: run.initial_max_overlap) are refused, naming both.
+  write_case("x,y,vx,vy,wz,diameter\n1.0,1.0,0,0,0,1.0\n1.6,1.0,0,0,0,1.0\n");
   Result r = run("run " + cfg.string() + " --out " + (dir / "out1").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("particles 0 and 1 overlap"), std::string::npos) << r.output;

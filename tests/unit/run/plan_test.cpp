@@ -41,7 +41,9 @@ TEST(RunPlan, PolydisperseStepFollowsTheLightestParticle) {
   // The report, the progress line and the engine use one plan made from the
   // actual particles: with p = 0.2 the lightest pair sets dt, and the
   // step count follows it (was announced from the mean mass before).
-  const RunConfig c = load_config(base, "case.toml", {"system.polydispersity=0.2"});
+  // (random-grow: a hexagonal lattice at C = 0.8 has no room for p = 0.2.)
+  const RunConfig c =
+      load_config(base, "case.toml", {"system.polydispersity=0.2", "run.initial=random-grow", "run.grow_strain=0.5"});
   const PreparedRun<2> run = prepare<2>(c);
   double lightest = 1e300;
   for (double m : run.simulation.particles().mass) lightest = std::min(lightest, m);
@@ -52,6 +54,46 @@ TEST(RunPlan, PolydisperseStepFollowsTheLightestParticle) {
   EXPECT_EQ(run.simulation.dt(), run.plan.engine.dt);
   EXPECT_LT(run.plan.engine.dt, derive_plan(c, mean_particle_mass(c)).engine.dt);
   EXPECT_NEAR(run.plan.schedule.total_strain, *c.run.strain, run.plan.engine.dt * c.shear_rate);
+}
+
+/// Peak overlap of a head-on collision of two mean particles at relative speed
+/// gammadot d, by direct integration of m/2 x'' = -k d (x/d)^n (velocity Verlet).
+double integrated_peak_overlap(const RunPlan& plan, double n, double d, double gammadot) {
+  const double m_eff = 0.5 * plan.mass, k = plan.contact.stiffness;
+  double x = 0.0, v = gammadot * d;
+  const double dt = 1e-4 * d / v;
+  const auto accel = [&](double x) { return x > 0.0 ? -k * d * std::pow(x / d, n) / m_eff : 0.0; };
+  double a = accel(x);
+  for (int step = 0; step < 100000000 && v > 0.0; ++step) {
+    x += v * dt + 0.5 * a * dt * dt;
+    const double a_new = accel(x);
+    v += 0.5 * (a + a_new) * dt;
+    a = a_new;
+  }
+  return x / d;
+}
+
+TEST(RunPlan, InitialOverlapLimitFollowsTheStiffness) {
+  // The closed form of binary_collision_overlap against a direct integration,
+  // for linear, Hertz and power (n = 2) contacts.
+  for (const auto& [sets, n] : std::vector<std::pair<std::vector<std::string>, double>>{
+           {{"contact.B=0.01"}, 1.0},
+           {{"contact.B=0.03", "contact.model=hertz"}, 1.5},
+           {{"contact.B=0.02", "contact.model=power", "contact.exponent=2"}, 2.0}}) {
+    const RunConfig c = load_config(base, "case.toml", sets);
+    const RunPlan plan = derive_plan(c, mean_particle_mass(c));
+    const double expected = integrated_peak_overlap(plan, n, c.system.diameter, c.shear_rate);
+    EXPECT_NEAR(binary_collision_overlap(plan), expected, 1e-3 * expected) << sets.back();
+  }
+  const auto limit = [](std::vector<std::string> sets) {
+    const RunConfig c = load_config(base, "case.toml", sets);
+    return initial_overlap_limit(c, derive_plan(c, mean_particle_mass(c)));
+  };
+  // Linear: 40 B / sqrt(2), within [0.05, 0.5].
+  EXPECT_NEAR(limit({"contact.B=0.005"}), 40.0 * 0.005 / std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(limit({"contact.B=0.0005"}), 0.05);                               // stiff: the floor
+  EXPECT_EQ(limit({"contact.B=0.05"}), 0.5);                                  // soft: the blow-up threshold
+  EXPECT_EQ(limit({"contact.B=0.005", "run.initial_max_overlap=0.3"}), 0.3);  // the key, when given
 }
 
 }  // namespace
