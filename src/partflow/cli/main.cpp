@@ -219,14 +219,17 @@ int run_command(RunOptions o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Passive OpenMP waiting unless the user chose (docs/performance.md): a
+  // Passive OpenMP waiting unless the user chose (docs/reliability.md): a
   // spinning barrier on a machine whose cores are busy made 2 threads 3x
   // slower than one (N = 5000 on 2 busy cores: 1 thread 1.6 s, 2 spinning
   // 4.9 s, 2 passive 1.3 s). The OpenMP runtime reads OMP_WAIT_POLICY when it
   // is loaded, before main, so partflow re-executes itself once with it set;
   // if that fails it goes on with the runtime's default.
-  if (!std::getenv("OMP_WAIT_POLICY") && ::setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);
     ::execv("/proc/self/exe", argv);
+    ::unsetenv("OMP_WAIT_POLICY");  // not re-executed: the runtime waits as it was loaded (summary.json says so)
+  }
   CLI::App app{
       "partflow: homogeneous simple-shear DEM of disks (2D) and spheres (3D) with Lees-Edwards images.\n"
       "Measures stresses and structure in the scalings of Babic, Shen & Shen (1990) and Campbell (2002).\n\n"
