@@ -259,8 +259,11 @@ int main(int argc, char** argv) {
   run->add_option("--set,-s", ro.sets, "override a key: section.key=value (repeatable)");
   run->add_option("--resume", ro.resume_dir,
                   "continue the stopped or killed run in DIR from its last checkpoint (same build and threads: "
-                  "bit-identical to an uninterrupted run)");
-  run->add_flag("--force", ro.force, "overwrite an output directory that holds another run");
+                  "bit-identical to an uninterrupted run); with --set run.strain=S (or run.steps) a finished run "
+                  "is extended");
+  run->add_flag("--force", ro.force,
+                "start clean in an output directory that holds another run: what partflow wrote there is removed, "
+                "other files are kept");
   run->add_flag("--quiet,-q", ro.quiet, "no start-up report or progress on stderr");
   run->add_option("--threads,-t", ro.threads, "OpenMP threads, 0 or 1..1024 (default: run.threads, else all cores)")
       ->check(CLI::Validator(

@@ -84,7 +84,7 @@ nlohmann::json summary_json(const RunConfig& c, const RunPlan& d, const Summary&
                      {"command_line", info.command_line},
                      {"threads", info.threads},
                      {"git_commit", build_info::git_commit},
-                     {"thread_seconds", thread_seconds},
+                     {"thread_wall_time_s", thread_seconds},
                      {"omp_wait_policy", info.omp_wait_policy},
                      {"segments", info.segments}};
   s["solid_fraction"] = info.solid_fraction;

@@ -276,9 +276,9 @@ TEST(Restart, RecordWrittenAtStartUpSurvivesAKill) {
 TEST(Restart, FailedRunLeavesItsRecord) {
   const Scratch dir("failed");
   // B = 3: far too soft, a numerical blow-up.
-  ASSERT_EQ(run_binary("run -q --set contact.B=3 --set run.strain=20 --set run.warmup_strain=1 --out " + dir.str())
-                .exit_code,
-            1);
+  ASSERT_EQ(
+      run_binary("run -q --set contact.B=3 --set run.strain=20 --set run.warmup_strain=1 --out " + dir.str()).exit_code,
+      1);
   EXPECT_EQ(read_json(dir / "run.json")["status"], "failed");
   EXPECT_TRUE(fs::exists(dir / "config.toml"));
 }
@@ -340,8 +340,8 @@ TEST(Restart, SummaryCsvHasTheSameColumnsForEveryModel) {
                                          "[system]\ndimension = 3\nparticles = 120\nsolid_fraction = 0.5\n"
                                          "[contact]\nmodel = \"power\"\nexponent = 1.5\nk_star = 1e4\n"
                                          "[run]\ninitial = \"random-grow\"\ngrow_strain = 0.3\nstrain = 0.6\n");
-  const std::vector<std::string> cases = {"--set run.strain=1",                               // 2D linear, B
-                                          "--set run.strain=1 --set contact.model=hertz "    // 2D Hertz, k*
+  const std::vector<std::string> cases = {"--set run.strain=1",                            // 2D linear, B
+                                          "--set run.strain=1 --set contact.model=hertz "  // 2D Hertz, k*
                                           "--set contact.k_star=1e4",
                                           power3d};
   std::string first_header;
