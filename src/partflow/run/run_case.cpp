@@ -278,7 +278,11 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
   inputs.binary_collision_time = plan.binary_collision_time;
   inputs.shear_rate = sched.shear_rate;
   inputs.sample_strain = static_cast<double>(sched.sample_every) * dt * sched.shear_rate;
-  const Summary summary = summarise<Dim>(r.series, inputs);
+  // A run stopped before its first sample after the warm-up has nothing to
+  // average: its partial summary holds the run's facts only (a complete run
+  // always samples its last step).
+  const bool averaged = r.series.samples() > static_cast<std::size_t>(r.series.first_averaged_sample);
+  const Summary summary = averaged ? summarise<Dim>(r.series, inputs) : Summary{};
   r.summary = summary_json(c, plan, summary, info, spectrum);
   r.summary["distributions"] =
       distributions_json(sampler.distributions().tables(sim.box(), dt, plan.binary_collision_time));

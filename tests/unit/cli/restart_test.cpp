@@ -273,6 +273,20 @@ TEST(Restart, RecordWrittenAtStartUpSurvivesAKill) {
   EXPECT_NE(r.output.find("before its first checkpoint"), std::string::npos) << r.output;
 }
 
+TEST(Restart, StopBeforeTheFirstAveragedSampleIsResumable) {
+  // Stopped inside the warm-up (nothing to average yet): exit 3 with a
+  // partial summary, not a failure ("map::at" before), and it resumes.
+  const Scratch dir("early_stop");
+  auto r = run_binary("run -q --set run.strain=1 --stop-at-step 10 --out " + dir.str());
+  ASSERT_EQ(r.exit_code, 3) << r.output;
+  const auto s = read_json(dir / "summary.json");
+  EXPECT_FALSE(s["complete"].get<bool>());
+  EXPECT_EQ(s["steps"].get<int>(), 10);
+  EXPECT_EQ(read_json(dir / "run.json")["status"], "stopped");
+  r = run_binary("run -q --resume " + dir.str());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(Restart, FailedRunLeavesItsRecord) {
   const Scratch dir("failed");
   // B = 3: far too soft, a numerical blow-up.
