@@ -91,7 +91,12 @@ inline std::vector<BadInput> bad_inputs() {
                {"run.initial=file", "run.initial_file=run.h5", "system.polydispersity=0.2"},
                {"system.polydispersity", "set by run.initial_file"}},
       BadInput{base, {"system.box=[10,10]"}, {"system.box", "hexagonal start sets the cell"}},
-      BadInput{base, {"system.particles=31"}, {"run.initial", "even number of rows", "31"}}};
+      BadInput{base, {"system.particles=31"}, {"run.initial", "even number of rows", "31"}},
+      // Pressure-controlled cell (sim/pressure_control.hpp).
+      BadInput{base, {"shear.pressure=-2"}, {"shear.pressure", "-2", "pressure > 0"}},
+      BadInput{base, {"shear.pressure=0"}, {"shear.pressure", "pressure > 0"}},
+      BadInput{base, {"shear.pressure=10", "shear.pressure_time=0"}, {"shear.pressure_time", "pressure_time > 0"}},
+      BadInput{base, {"shear.pressure_time=0.5"}, {"shear.pressure_time", "only used with shear.pressure"}}};
 }
 
 }  // namespace partflow::test_support

@@ -38,6 +38,12 @@ class LeesEdwardsBox {
   /// Relative x velocity of the image layer above: V = gammadot L_y (Babic 2.2).
   double image_velocity() const { return shear_rate_ * lengths_[1]; }
 
+  /// Change the cell height L_y (pressure control, sim/pressure_control.hpp).
+  /// The offset is the time integral of the image velocity gammadot L_y and
+  /// is stored, not recomputed from L_y gammadot t, so it stays continuous:
+  /// only its future rate changes. Particles must be rescaled by the caller.
+  void set_height(double ly) { lengths_[1] = ly; }
+
   /// Advance the image layers by one time step.
   void advance(double dt) { offset_ = wrap_periodic(offset_ + image_velocity() * dt, lengths_[0]); }
 

@@ -256,6 +256,13 @@ void step_counts_bounded(const Reader& r, const RunConfig& c) {
   }
 }
 
+/// The height controller's time constant only with a target pressure; 1 strain by default.
+void pressure_time_only_with_pressure(const Reader& r, RunConfig& c) {
+  if (c.shear_pressure_time && !c.shear_pressure)
+    r.fail("shear.pressure_time", "is only used with shear.pressure (the target tau_yy of a pressure-controlled cell)");
+  if (c.shear_pressure && !c.shear_pressure_time) c.shear_pressure_time = 1.0;
+}
+
 }  // namespace
 
 std::string default_config_toml() {
@@ -319,6 +326,7 @@ RunConfig load_config(const std::string& toml_text_in, const std::string& source
   file_start_takes_particles_from_the_file(r, c);
   cell_from_count_and_fraction(r, c);
   step_counts_bounded(r, c);
+  pressure_time_only_with_pressure(r, c);
   c.resolved_toml = config_keys::resolved_toml(c);
   return c;
 }

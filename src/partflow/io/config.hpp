@@ -85,6 +85,8 @@ struct RunConfig {
   SystemConfig system;
   ContactConfig contact;
   double shear_rate = 1.0;
+  std::optional<double> shear_pressure;       // target tau_yy / (rho d^2 gammadot^2); unset: fixed cell height
+  std::optional<double> shear_pressure_time;  // controller time constant T in strain (1 with shear_pressure)
   RunSection run;
   OutputConfig output;
   NeighborConfig neighbor;

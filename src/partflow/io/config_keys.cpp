@@ -93,6 +93,13 @@ const std::vector<Key> table = {
     // [shear]
     {"shear", "rate", &at<&RunConfig::shear_rate>, above(0), "rate > 0", "1/time",
      "imposed shear rate gammadot"},
+    {"shear", "pressure", &at<&RunConfig::shear_pressure>, above(0),
+     "pressure > 0 (the target tau_yy in units of rho d^2 gammadot^2, = 1 / I^2)", "rho d^2 gammadot^2",
+     "target normal stress tau_yy: the cell height L_y follows it (sim/pressure_control.hpp); unset: fixed cell"},
+    {"shear", "pressure_time", &at<&RunConfig::shear_pressure_time>, above(0),
+     "pressure_time > 0 (strain)", "strain",
+     "time constant T of the height controller, in units of 1/gammadot; only with shear.pressure",
+     "1 with shear.pressure"},
     // [run]
     {"run", "strain", &at<run, &RunSection::strain>, above(0), "strain > 0", "strain",
      "total strain gammadot t", "20 if neither run.strain nor run.steps", {}, "run length"},

@@ -43,6 +43,13 @@ struct InstantSample {
   // the unit normal (eq 15 / A31), instead of the centre-to-centre vector
   // (D - delta) k: the two differ by the force-weighted overlap.
   Tensor<Dim> contact_flux_diameter_branch{};
+  // The contact sum split by contact kind (seed 000, "solidlike stress"):
+  // solidlike contacts (as counted in solidlike_contacts) and the rest;
+  // the two add up to contact_flux.
+  Tensor<Dim> solidlike_contact_flux{};
+  Tensor<Dim> fluidlike_contact_flux{};
+  double solid_fraction = 0.0;               // solids volume over cell volume (changes when the height is controlled)
+  bool height_controlled = false;            // the cell height follows a target tau_yy (sim/pressure_control.hpp)
   double translational_energy = 0.0;         // eq 10
   double rotational_energy = 0.0;            // eq 11
   double normal_potential_energy = 0.0;      // eq 12, normal springs
@@ -70,12 +77,17 @@ void accumulate_contacts(const std::vector<PairSample<Dim>>& pairs, std::size_t 
     const auto& p = pairs[k];
     if (!p.touching) continue;
     ++s.contacts;
+    const bool solidlike = !p.contact.sliding && p.age_steps > solidlike_age_steps;
     if (p.contact.sliding)
       ++s.sliding_contacts;
-    else if (p.age_steps > solidlike_age_steps)
+    else if (solidlike)
       ++s.solidlike_contacts;
+    Tensor<Dim>& kind_flux = solidlike ? s.solidlike_contact_flux : s.fluidlike_contact_flux;
     for (int a = 0; a < Dim; ++a)
-      for (int b = 0; b < Dim; ++b) s.contact_flux[a][b] += p.branch[a] * p.contact.force[b];
+      for (int b = 0; b < Dim; ++b) {
+        s.contact_flux[a][b] += p.branch[a] * p.contact.force[b];
+        kind_flux[a][b] += p.branch[a] * p.contact.force[b];
+      }
     const double len = norm(p.branch);
     const double to_diameter = p.radius_sum / len;
     for (int a = 0; a < Dim; ++a)
@@ -104,6 +116,7 @@ void accumulate_particles(const ParticleData<Dim>& p, const LeesEdwardsBox<Dim>&
     s.translational_energy += 0.5 * p.mass[i] * dot(u, u);
     s.rotational_energy += 0.5 * p.inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i]);
     s.mean_spin += p.angular_velocity[i][spin_components<Dim> - 1];  // z component
+    s.solid_fraction += particle_volume<Dim>(2.0 * p.radius[i]);
   }
   s.mean_spin /= static_cast<double>(p.size());
 }
@@ -117,7 +130,10 @@ void normalise(InstantSample<Dim>& s, double volume) {
       s.kinetic_flux[a][b] *= inv;
       s.contact_flux[a][b] *= inv;
       s.contact_flux_diameter_branch[a][b] *= inv;
+      s.solidlike_contact_flux[a][b] *= inv;
+      s.fluidlike_contact_flux[a][b] *= inv;
     }
+  s.solid_fraction *= inv;
   for (double* q :
        {&s.translational_energy, &s.rotational_energy, &s.normal_potential_energy, &s.tangential_potential_energy,
         &s.normal_damping_rate, &s.tangential_damping_rate, &s.friction_rate, &s.friction_rate_eq13})

@@ -131,12 +131,17 @@ Summary summarise(const TimeSeries& ts, const SummaryInputs& in) {
     // Streaming (kinetic) share of each component (seed 000: < 3% in the
     // intermediate and dense regimes).
     out.values["streaming_fraction." + comp] = ratio_of_means(tail.at("stress_kinetic.inertial." + comp), total);
+    // Share of the solidlike contacts (seed 000, "solidlike stress"); the fluidlike share is 1 minus it.
+    out.values["solidlike_fraction." + comp] = ratio_of_means(tail.at("stress_solidlike.inertial." + comp), total);
   }
   const auto& xy = tail.at("stress.inertial.xy");
   out.values["stress_ratio"] = ratio_of_means(xy, tail.at("stress.inertial.yy"));
   // mu = tau_xy / p, the friction coefficient of the mu(I) rheology, and I.
   out.values["friction_coefficient"] = ratio_of_means(xy, tail.at("pressure"));
   out.values["inertial_number"] = inertial_number(out.values.at("pressure"));
+  // The same with the normal stress tau_yy, the pressure a pressure-controlled
+  // cell holds (sim/pressure_control.hpp): mu = stress_ratio, I = inertial_number_yy.
+  out.values["inertial_number_yy"] = inertial_number(out.values.at("stress.inertial.yy"));
   out.values["energy_balance_residual"] = energy_balance_residual(xy, tail.at("dissipation.total"));
   MeanEstimate tc;
   tc.mean = contact_time_ratio(ended, duration, in.dt, in.binary_collision_time);

@@ -108,6 +108,17 @@ void append_sample(TimeSeries& ts, std::int64_t step, const InstantSample<Dim>& 
     const double con_d = reported_stress<Dim>(s.contact_flux_diameter_branch, ab[0], ab[1]) / sc.stress;
     ts.add("stress_diameter_branch.inertial." + name, kin + con_d, k);
   }
+  // Seed 000 ("solidlike stress"): the stress of solidlike contacts, and
+  // the fluidlike rest, the other contacts plus streaming; they sum to stress.
+  for (const auto& [name, ab] : tensor_components<Dim>()) {
+    const double kin = reported_stress<Dim>(s.kinetic_flux, ab[0], ab[1]) / sc.stress;
+    ts.add("stress_solidlike.inertial." + name,
+           reported_stress<Dim>(s.solidlike_contact_flux, ab[0], ab[1]) / sc.stress, k);
+    ts.add("stress_fluidlike.inertial." + name,
+           kin + reported_stress<Dim>(s.fluidlike_contact_flux, ab[0], ab[1]) / sc.stress, k);
+  }
+  // The solid fraction a pressure-controlled cell settles at (docs/outputs.md).
+  if (s.height_controlled) ts.add("pressure_control.solid_fraction", s.solid_fraction, k);
   // Mean normal stress p = tr(tau) / Dim, compression positive: the
   // pressure of the mu(I) rheology (GDR MiDi 2004; da Cruz et al. 2005).
   double trace = 0.0;

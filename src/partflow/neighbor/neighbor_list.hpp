@@ -64,11 +64,15 @@ class NeighborList {
   /// plus gammadot t (range + skin) (the affine shear of pairs whose y
   /// separation is within range). Nothing that was outside range + skin at
   /// build time can have come into contact while this stays below the skin.
-  bool needs_rebuild(const ParticleData<Dim>& p, double shear_rate, double time) const {
+  /// A cell whose height changed since the build by the factor 1 + e
+  /// (pressure control: y rescaled affinely) passes box_strain = |e|, which
+  /// adds |e| (range + skin) for the y separation of such pairs.
+  bool needs_rebuild(const ParticleData<Dim>& p, double shear_rate, double time, double box_strain = 0.0) const {
     if (builds == 0) return true;
     double max2 = 0.0;
     for (const auto& d : p.nonaffine_displacement) max2 = std::max(max2, dot(d, d));
-    const double affine = std::abs(shear_rate) * (time - build_time_) * (range_ + skin);
+    double affine = std::abs(shear_rate) * (time - build_time_) * (range_ + skin);
+    if (box_strain > 0.0) affine += box_strain * (range_ + skin);  // a fixed cell: the expression above, unchanged
     return 2.0 * std::sqrt(max2) + affine >= skin;
   }
 

@@ -33,6 +33,8 @@ Simulation<Dim>::Simulation(ParticleData<Dim> particles, LeesEdwardsBox<Dim> box
   cache_pair_coefficients();
   // Initial forces, so that the first half kick uses F(t = 0).
   compute_forces(false);
+  pressure_ = PressureController<Dim>(settings_.pressure, 2.0 * range, box_);
+  if (pressure_.enabled()) pressure_.measure(particles_, box_, neighbors_, pair_forces_.data());
 }
 
 template <int Dim>
@@ -124,6 +126,7 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
   });
   time_ += dt;
   ++step_;
+  if (pressure_.enabled() && step_ > settings_.grow_steps) pressure_.adjust(p, box_, dt);  // after any growth
   update_radii();
   rebuild_if_needed();
   compute_forces(sample != nullptr);
@@ -131,10 +134,12 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
     p.velocity[i] += (0.5 * dt / p.mass[i]) * p.force[i];
     p.angular_velocity[i] += (0.5 * dt / p.inertia[i]) * p.torque[i];
   });
+  if (pressure_.enabled()) pressure_.measure(p, box_, neighbors_, pair_forces_.data());
   if (sample) {
     *sample = InstantSample<Dim>{};
     sample->time = time_;
     sample->strain = g * time_;
+    sample->height_controlled = pressure_.enabled();
     accumulate_particles(p, box_, *sample);
     accumulate_contacts(pair_samples_, neighbors_.pairs(), settings_.solidlike_age_steps, *sample);
     normalise(*sample, box_.volume());
@@ -143,9 +148,10 @@ void Simulation<Dim>::step(InstantSample<Dim>* sample) {
 
 template <int Dim>
 void Simulation<Dim>::rebuild_if_needed() {
-  if (neighbors_.needs_rebuild(particles_, box_.shear_rate(), time_)) {
+  if (neighbors_.needs_rebuild(particles_, box_.shear_rate(), time_, pressure_.box_strain_since_build(box_))) {
     sort_particles_if_large();
     neighbors_.build(particles_, box_, time_);
+    pressure_.list_built(box_);
     assert(neighbors_.invariants_hold(particles_.size()));
     cache_pair_coefficients();
   }
@@ -344,6 +350,7 @@ void Simulation<Dim>::save(ByteWriter& w) const {
   w.value(events_);
   w.value(time_);
   w.value(step_);
+  if (pressure_.enabled()) pressure_.save(w);  // a fixed cell's checkpoint is as before
 }
 
 template <int Dim>
@@ -363,6 +370,7 @@ void Simulation<Dim>::load(ByteReader& r) {
   events_ = r.value<ContactEvents>();
   time_ = r.value<double>();
   step_ = r.value<std::int64_t>();
+  if (pressure_.enabled()) pressure_.load(r);
   cache_pair_coefficients();
   refresh_inverse_radii();
 }

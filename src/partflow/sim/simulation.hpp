@@ -27,6 +27,7 @@
 #include "partflow/neighbor/neighbor_list.hpp"
 #include "partflow/particles/particle_data.hpp"
 #include "partflow/sim/pair_kernel.hpp"
+#include "partflow/sim/pressure_control.hpp"
 
 namespace partflow {
 
@@ -61,6 +62,7 @@ struct EngineSettings {
   std::int64_t solidlike_age_steps = 0;  // contacts older than this and not sliding are solidlike
   double skin = 0.0;                     // neighbor-list skin, absolute length
   std::int64_t sort_above = 4096;        // renumber particles in cell order when N >= this
+  PressureControlSettings pressure;      // target tau_yy for the cell height (off by default)
 };
 
 /// A set-up the engine cannot run (a cell too small for the interaction
@@ -93,6 +95,8 @@ class Simulation {
   ContactEvents take_events();
   /// Largest overlap relative to the pair diameter at the last force pass.
   double max_relative_overlap() const { return max_relative_overlap_; }
+  /// The cell-height controller (sim/pressure_control.hpp); disabled unless settings().pressure is.
+  const PressureController<Dim>& pressure_control() const { return pressure_; }
 
   /// The most overlapping listed pair of the current state (ids and
   /// overlap / pair diameter); for checking a start read from a file.
@@ -138,6 +142,7 @@ class Simulation {
   std::vector<double> inverse_radius_;      // 1 / radius, refreshed with the radii
   std::vector<ForceTally> tallies_;         // per thread
   std::vector<ContactBatch<Dim>> batches_;  // per thread
+  PressureController<Dim> pressure_;
 
   void cache_pair_coefficients();
   void update_radii();
