@@ -123,11 +123,12 @@ strain = 1.0
 }
 
 TEST(PressureControl, NeighborListFollowsAShrinkingCell) {
-  // A target far above the state's stress with a short time constant: the
-  // cell shrinks at gammadot / T = 50 gammadot, much faster than shear
-  // alone would trigger a list build. After every step every touching
-  // pair must be in the list.
-  const RunConfig c = small_2d("[shear]\npressure = 1e4\npressure_time = 0.02\n");
+  // A target far above the start's stress (tau_yy* ~ 2.4 at C = 0.6) with
+  // a short time constant: the cell shrinks at up to gammadot / T = 5
+  // gammadot, a box strain of the skin / (range + skin) = 0.17 in ~80
+  // steps, while shear alone would ask for a list build after ~380. After
+  // every step every touching pair must be in the list.
+  const RunConfig c = small_2d("[shear]\npressure = 50\npressure_time = 0.2\n");
   PreparedRun<2> run = prepare<2>(c);
   Simulation<2>& sim = run.simulation;
   const double l0 = sim.box().length(1);
@@ -147,7 +148,7 @@ TEST(PressureControl, NeighborListFollowsAShrinkingCell) {
               << "touching pair " << i << ", " << j << " missing from the list at step " << s;
       }
   }
-  EXPECT_LT(sim.box().length(1), 0.85 * l0);  // the cell did shrink
+  EXPECT_LT(sim.box().length(1), 0.9 * l0);  // the cell did shrink
   EXPECT_GT(sim.pressure_control().measured_stress(), 0.0);
 }
 
@@ -165,22 +166,27 @@ double stderr_of(const nlohmann::json& s, const char* a, const char* b = nullptr
 }
 
 TEST(PressureControl, SettlesAtTheSolidFractionOfItsTarget) {
-  // Babic's disks (N = 30 lattice start, B = 0.01) at C = 0.7: the fixed
-  // cell's tau_yy*, given as the target, must bring a controlled cell
-  // started at C = 0.6 back to C = 0.7 within errors. The error combines
-  // the controlled run's own and the target's, turned into a solid
-  // fraction by d ln tau_yy / dC >= 9 (Babic 1990 Table 2, B = 0.01:
-  // ln(6.06/2.41)/0.1 = 9.2 below 0.7, ln(11.34/6.06)/0.05 = 12.5 above).
+  // Polydisperse disks (N = 200, p = 0.2, random-grow start, B = 0.01) at
+  // C = 0.7: the fixed cell's tau_yy*, given as the target, must bring a
+  // controlled cell started at C = 0.6 back to C = 0.7 within errors. The
+  // error combines the controlled run's own and the target's, turned into
+  // a solid fraction by d ln tau_yy / dC >= 9 (Babic 1990 Table 2,
+  // B = 0.01: ln(6.06/2.41)/0.1 = 9.2 below 0.7, ln(11.34/6.06)/0.05 = 12.5
+  // above). Monodisperse disks are no test: at this pressure their cell
+  // finds a second, layered state near C = 0.8 (docs/theory.md).
   const std::string base = R"(
 [system]
 dimension = 2
-particles = 30
+particles = 200
 solid_fraction = 0.7
+polydispersity = 0.2
 [contact]
 B = 0.01
 [run]
-strain = 150.0
-warmup_strain = 25.0
+initial = "random-grow"
+grow_strain = 1.0
+strain = 50.0
+warmup_strain = 15.0
 )";
   const nlohmann::json fixed = run_case(load_config(base, "fixed.toml", {}), std::nullopt).summary;
   const double p = mean_of(fixed, "stress", "inertial", "yy"), dp = stderr_of(fixed, "stress", "inertial", "yy");
