@@ -41,7 +41,7 @@ Vec<Dim> v3(double x, double y, double z) {
 /// moving particles; `scale` varies the solidlike pair's force between samples.
 template <int Dim>
 InstantSample<Dim> sample(double scale, std::int64_t solidlike_age) {
-  const auto solid = touching<Dim>(v3<Dim>(0.6, 0.7, 0.3), v3<Dim>(-2.0 * scale, 3.0 * scale, 1.0 * scale), false, 50);
+  const auto solid = touching<Dim>(v3<Dim>(0.6, 0.7, 0.2), v3<Dim>(-2.0 * scale, 3.0 * scale, 1.0 * scale), false, 50);
   const auto sliding = touching<Dim>(v3<Dim>(0.0, -0.95, 0.1), v3<Dim>(0.5, -4.0, 0.2), true, 200);
   const auto young = touching<Dim>(v3<Dim>(0.9, 0.1, -0.3), v3<Dim>(1.5, 0.25, -0.5), false, 5);
   const std::vector<PairSample<Dim>> pairs = {solid, sliding, PairSample<Dim>{}, young};
