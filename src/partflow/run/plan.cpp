@@ -96,8 +96,9 @@ std::string describe(const RunConfig& c, const RunPlan& d) {
      << "steps = " << d.schedule.total_steps << " (strain " << d.schedule.total_strain << "), warm-up "
      << d.schedule.warmup_steps << " steps, sample every " << d.schedule.sample_every << " steps\n";
   if (c.shear_pressure)
-    os << "pressure control: L_y holds tau_yy* = " << *c.shear_pressure << " (I = " << 1.0 / std::sqrt(*c.shear_pressure)
-       << "), time constant " << *c.shear_pressure_time << " strain\n";
+    os << "pressure control: L_y holds tau_yy* = " << *c.shear_pressure
+       << " (I = " << 1.0 / std::sqrt(*c.shear_pressure) << "), time constant " << *c.shear_pressure_time
+       << " strain\n";
   return os.str();
 }
 
