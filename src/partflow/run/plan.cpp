@@ -60,6 +60,10 @@ RunPlan derive_plan(const RunConfig& c, double lightest_mass) {
       static_cast<std::int64_t>(std::floor(c.output.solidlike_age * d.binary_collision_time / e.dt));
   e.skin = c.neighbor.skin * dia;
   e.sort_above = c.neighbor.sort_above;
+  if (c.shear_pressure) {  // sim/pressure_control.hpp: the target in engine units, the rate gammadot / T
+    e.pressure.target = *c.shear_pressure * rho * dia * dia * g * g;
+    e.pressure.rate = g / *c.shear_pressure_time;
+  }
 
   RunSchedule& s = d.schedule;
   s.shear_rate = g;
@@ -92,6 +96,10 @@ std::string describe(const RunConfig& c, const RunPlan& d) {
      << " (gammadot dt = " << d.engine.dt * d.schedule.shear_rate << ")\n"
      << "steps = " << d.schedule.total_steps << " (strain " << d.schedule.total_strain << "), warm-up "
      << d.schedule.warmup_steps << " steps, sample every " << d.schedule.sample_every << " steps\n";
+  if (c.shear_pressure)
+    os << "pressure control: L_y holds tau_yy* = " << *c.shear_pressure
+       << " (I = " << 1.0 / std::sqrt(*c.shear_pressure) << "), time constant " << *c.shear_pressure_time
+       << " strain\n";
   return os.str();
 }
 
