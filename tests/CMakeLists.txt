@@ -35,4 +35,8 @@ target_link_libraries(partflow_dns_tests PRIVATE partflow_dns GTest::gtest_main)
 target_compile_definitions(partflow_dns_tests PRIVATE PARTFLOW_BINARY="$<TARGET_FILE:partflow>"
                            PARTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One thread: the cases are small, and spinning OpenMP threads on a busy CI box cost more than they give.
-gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dns ENVIRONMENT OMP_NUM_THREADS=1)
+gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-DnsValidation.*"
+                     PROPERTIES LABELS dns ENVIRONMENT OMP_NUM_THREADS=1)
+# The PR-DNS validation tier (tens of seconds): label validation as well.
+gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "DnsValidation.*"
+                     PROPERTIES LABELS "dns;validation" ENVIRONMENT OMP_NUM_THREADS=1)

@@ -44,8 +44,47 @@ constexpr const char* dns_help =
     "  [dns.grid]\n  cells_per_diameter = 20\n"
     "  [dns.run]\n  end_time = 2.0\n  steady_rate = 1e-5\n\n"
     "  partflow dns examples/dns/zick_homsy_sc_0125.toml --out sc0125\n"
-    "SIGINT/SIGTERM checkpoint and stop (exit 3); `partflow dns --resume DIR` continues.\n"
+    "Realisations of a random case (mean and standard error over them in DIR/realisations.json, with\n"
+    "Tenneti 2011, Beetstra 2007 and Hill-Koch-Ladd 2001 and the slides' k_f and b_11 fits):\n"
+    "  partflow dns examples/dns/random_phi02_re20.toml --realisations 5 --out r20\n"
+    "SIGINT/SIGTERM checkpoint and stop (exit 3); `partflow dns --resume DIR` continues\n"
+    "(with --realisations: the same command again continues).\n"
     "Exit codes: 0 done, 1 failed while running, 2 bad input (nothing was run), 3 stopped early (resumable).";
+
+/// Prints the realisation average (mean +- standard error) against the references; exit code.
+int report_realisations(const nlohmann::json& r, const std::string& dir, bool quiet) {
+  if (!quiet) std::fprintf(stderr, "\n");
+  if (!r["complete"].get<bool>()) {
+    std::fprintf(stderr, "partflow dns: stopped in %s; run the same command again to continue\n",
+                 r["stopped_in"].get<std::string>().c_str());
+    return 3;
+  }
+  const auto& q = r["quantities"];
+  const auto line = [&](const char* key, const char* label) {
+    if (!q.contains(key)) return;
+    const auto& e = q[key];
+    std::printf("  %-22s %.5g +- %.2g\n", label, e["mean"].get<double>(),
+                e["stderr"].is_number() ? e["stderr"].get<double>() : 0.0);
+  };
+  std::printf("%zu realisations (mean +- standard error over them)\n", r["realisations"].get<std::size_t>());
+  line("drag", "F");
+  line("k_f_over_W2", "k_f/<W>^2");
+  line("anisotropy.xx", "b_11");
+  line("budget_dissipation_over_pi", "dissipation/Pi");
+  if (r.contains("reference")) {
+    const auto& f = r["reference"];
+    std::printf("  Tenneti 2011 F = %.4g (%+.1f%%), Beetstra 2007 %.4g (%+.1f%%), Hill-Koch-Ladd 2001 %.4g (%+.1f%%)\n",
+                f["tenneti_2011"].get<double>(), 100 * f["relative_error_tenneti"].get<double>(),
+                f["beetstra_2007_total_force"].get<double>(), 100 * f["relative_error_beetstra"].get<double>(),
+                f["hill_koch_ladd_2001"].get<double>(), 100 * f["relative_error_hill_koch_ladd"].get<double>());
+    std::printf("  slides k_f/<W>^2 = %.4g (%+.1f%%; with the (1/2)|W|^2 normaliser %+.1f%%), b_11 = %.4g (%+.1f%%)\n",
+                f["slides_kf_over_W2"].get<double>(), 100 * f["relative_error_kf_W2_normaliser"].get<double>(),
+                100 * f["relative_error_kf_half_W2_normaliser"].get<double>(), f["slides_b11"].get<double>(),
+                100 * f["relative_error_b11"].get<double>());
+  }
+  std::printf("  outputs in %s/ (realisations.json, seed_*/)\n", dir.c_str());
+  return 0;
+}
 
 }  // namespace
 
@@ -65,6 +104,10 @@ DnsCommand add_dns_command(CLI::App& app) {
   cmd.app->add_option(
       "--resume", o.resume_dir,
       "continue the stopped run in DIR from its checkpoint (same build and threads: identical results)");
+  cmd.app->add_option("--realisations,-r", o.realisations,
+                      "run N realisations of a random case (seeds seed .. seed + N - 1) into DIR/seed_<s>/ and "
+                      "write DIR/realisations.json: mean and standard error over them; finished realisations "
+                      "in DIR are reused, stopped ones resumed");
   cmd.app->add_option("--stop-at-step", o.stop_at_step, "checkpoint and stop after this step, as an interruption would")
       ->group("");
   return cmd;
@@ -93,7 +136,20 @@ int DnsCommand::run() const {
     std::cerr << "partflow dns: error: " << e.what() << "\n";
     return 2;
   }
-  if (!resume && !o.force && fs::exists(fs::path(o.out_dir) / "summary.json")) {
+  if (o.realisations != 0) {
+    std::string why;
+    if (o.realisations < 1 || o.realisations > 1000)
+      why = "= " + std::to_string(o.realisations) + ": allowed 1 <= N <= 1000";
+    else if (resume)
+      why = "cannot be combined with --resume (run the same command again to continue)";
+    else if (cfg.arrangement != dns::Arrangement::random)
+      why = "needs dns.particles.arrangement = \"random\" (other arrangements have one realisation)";
+    if (!why.empty()) {
+      std::cerr << "partflow dns: error: --realisations " << why << "\n";
+      return 2;
+    }
+  }
+  if (!resume && !o.force && o.realisations == 0 && fs::exists(fs::path(o.out_dir) / "summary.json")) {
     std::cerr << "partflow dns: error: --out " << o.out_dir
               << ": the directory already holds a summary.json; choose another --out or pass --force\n";
     return 2;
@@ -134,7 +190,13 @@ int DnsCommand::run() const {
     control.interrupted = &dns_interrupted;
     control.stop_at_step = o.stop_at_step;
     control.resume = resume;
+    if (o.realisations > 0)
+      return report_realisations(dns::run_realisations(cfg, o.out_dir, o.realisations, progress, control), o.out_dir,
+                                 o.quiet);
     s = dns::run_dns(cfg, o.out_dir, progress, control);
+  } catch (const dns::DnsConfigError& e) {
+    std::cerr << "\npartflow dns: error: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "\npartflow dns: run failed: " << e.what() << "\n";
     return 1;
@@ -161,6 +223,23 @@ int DnsCommand::run() const {
   if (s["reference"].contains("tenneti_2011"))
     std::printf("  Tenneti et al. (2011): F = %.4g (error %+.2f%%)\n", s["reference"]["tenneti_2011"].get<double>(),
                 100 * s["reference"]["relative_error_tenneti"].get<double>());
+  if (s["reference"].contains("beetstra_2007_total_force"))
+    std::printf(
+        "  Beetstra et al. (2007): F = %.4g (error %+.2f%%); Hill, Koch & Ladd (2001): F = %.4g (error %+.2f%%)\n",
+        s["reference"]["beetstra_2007_total_force"].get<double>(),
+        100 * s["reference"]["relative_error_beetstra"].get<double>(),
+        s["reference"]["hill_koch_ladd_2001"].get<double>(),
+        100 * s["reference"]["relative_error_hill_koch_ladd"].get<double>());
+  if (s["reference"].contains("schiller_naumann_1933"))
+    std::printf("  Schiller & Naumann (1933): F = %.4g; box %.3g D: raw %+.2f%%, Hasimoto-corrected %+.2f%%\n",
+                s["reference"]["schiller_naumann_1933"].get<double>(), s["reference"]["box_over_D"].get<double>(),
+                100 * s["reference"]["relative_error_schiller_naumann"].get<double>(),
+                100 * s["reference"]["relative_error_schiller_naumann_hasimoto_corrected"].get<double>());
+  for (const auto& e : s["surface_stress_drag"])
+    if (e["drag"].is_number())
+      std::printf("  surface stress at R + %.0f h: F = %.5g (IB force %.5g, %+.2f%%, %d particle(s))\n",
+                  e["offset_cells"].get<double>(), e["drag"].get<double>(), e["ib_drag"].get<double>(),
+                  100 * e["relative_difference"].get<double>(), e["particles"].get<int>());
   std::printf("  outputs in %s/ (summary.json, timeseries.csv%s)\n", o.out_dir.c_str(),
               cfg.fields ? ", fields.h5, fields.xdmf" : "");
   return s["complete"].get<bool>() ? 0 : 3;

@@ -1,4 +1,5 @@
-// `partflow dns CONFIG.toml [--out DIR]`: one particle-resolved DNS case
+// `partflow dns CONFIG.toml [--out DIR] [--realisations N]`: one particle-resolved DNS case (or N
+// realisations of a random one, averaged)
 // (src/partflow/dns/, keys in docs/dns.md). Registered by cli/main.cpp.
 #pragma once
 
@@ -14,6 +15,7 @@ struct DnsCommandOptions {
   std::int64_t stop_at_step = 0;
   bool quiet = false, force = false;
   int threads = 0;
+  int realisations = 0;  // > 0: that many random realisations (seeds seed, seed + 1, ...), mean and error over them
 };
 
 struct DnsCommand {

@@ -162,11 +162,33 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
     c.min_gap = s.number("min_gap", c.min_gap, 0.0, 0.5, false, "0 <= min_gap <= 0.5 (diameters)");
   }
   {
-    Section s(sub(dns, "fluid", source), "dns.fluid", source, {"density", "viscosity", "re_m", "convection"});
+    Section s(sub(dns, "fluid", source), "dns.fluid", source,
+              {"density", "viscosity", "re_m", "convection", "direction"});
     c.density = s.number("density", c.density, 0.0, inf, true, "density > 0 (kg/m^3)");
     c.viscosity = s.number("viscosity", c.viscosity, 0.0, inf, true, "viscosity > 0 (Pa s)");
     c.re_m = s.number("re_m", c.re_m, 0.0, 1000.0, false, "0 <= re_m <= 1000");
     c.convection = s.boolean("convection", c.convection);
+    if (const toml::node* n = s.node("direction")) {
+      const toml::array* a = n->as_array();
+      const char* allowed = "three numbers, not all zero, e.g. [1.0, 0.0, 0.0]";
+      if (!a || a->size() != 3) s.fail("direction", "= " + show(*n) + ": not " + allowed);
+      double norm2 = 0.0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        const toml::node& e = *a->get(i);
+        double v;
+        if (auto x = e.as_floating_point())
+          v = x->get();
+        else if (auto y = e.as_integer())
+          v = static_cast<double>(y->get());
+        else
+          s.fail("direction", "has " + show(e) + ": not " + std::string(allowed));
+        if (!std::isfinite(v)) s.fail("direction", "has " + show(e) + ": not " + std::string(allowed));
+        c.direction[i] = v;
+        norm2 += v * v;
+      }
+      if (!(norm2 > 0.0)) s.fail("direction", "= [0, 0, 0]: not " + std::string(allowed));
+      for (double& v : c.direction) v /= std::sqrt(norm2);
+    }
   }
   {
     Section s(sub(dns, "grid", source), "dns.grid", source, {"cells_per_diameter", "cells"});
@@ -262,7 +284,8 @@ DnsCase make_case(const DnsConfig& c) {
   s.rho = c.density;
   s.convection = c.convection;
   s.hold_mean = true;
-  s.target_mean = {out.superficial, 0.0, 0.0};
+  s.target_mean = {out.superficial * c.direction[0], out.superficial * c.direction[1],
+                   out.superficial * c.direction[2]};
   s.ib = c.ib;
   s.cfl = c.cfl;
   s.viscous_number = c.viscous_number;

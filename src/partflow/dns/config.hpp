@@ -4,6 +4,7 @@
 // value and what is allowed, before any work starts.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,7 @@ struct DnsConfig {
   double viscosity = 1.0;  // mu_f (Pa s)
   double re_m = 0.01;      // (1 - phi)|<W>| D / nu_f
   bool convection = false;
+  std::array<double, 3> direction{1.0, 0.0, 0.0};  // of the mean flow (normalised); R_ij, b_ij, L_par use the grid axes
   // [dns.grid]
   double cells_per_diameter = 10.0;  // D / dx (the box is rounded to whole cells)
   int cells = 32;                    // arrangement "none": cells per side (box = cells dx)

@@ -1,6 +1,7 @@
 #include "partflow/dns/run.hpp"
 
 #include <hdf5.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +9,9 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
 
 namespace partflow::dns {
 
@@ -43,6 +47,81 @@ double tenneti2011(double phi, double re) {
   return (1.0 + 0.15 * std::pow(re, 0.687)) / (a * a * a) + 5.81 * phi / (a * a * a) +
          0.48 * std::cbrt(phi) / (a * a * a * a) + phi * phi * phi * re * (0.95 + 0.61 * phi * phi * phi / (a * a));
 }
+
+double beetstra2007(double phi, double re) {
+  // Beetstra, van der Hoef & Kuipers (2007, AIChE J. 53:489) eq 18 (the Stokes part is van der Hoef,
+  // Beetstra & Kuipers 2005, J. Fluid Mech. 528:233): F_d / (3 pi mu D U) with U superficial,
+  // Re = rho U D / mu. F_d excludes the mean-pressure-gradient (buoyancy-like) part of the force,
+  // F_d = (1 - phi) F_total: their dense limit 10 phi/(1 - phi)^2 is (1 - phi) times the
+  // Carman-Kozeny total force 10 phi/(1 - phi)^3 of Hill, Koch & Ladd. Returned: F_d / (1 - phi).
+  const double e = 1.0 - phi;
+  double F = 10.0 * phi / (e * e) + e * e * (1.0 + 1.5 * std::sqrt(phi));
+  if (re > 0.0)
+    F += 0.413 * re / (24.0 * e * e) * (1.0 / e + 3.0 * e * phi + 8.4 * std::pow(re, -0.343)) /
+         (1.0 + std::pow(10.0, 3.0 * phi) * std::pow(re, -(1.0 + 4.0 * phi) / 2.0));
+  return F / e;
+}
+
+double hill_koch_ladd2001(double phi, double re_m) {
+  // Hill, Koch & Ladd (2001a, J. Fluid Mech. 448:213, Stokes limit; 2001b, 448:243, first inertial
+  // effects) as combined by Benyahia, Syamlal & O'Brien (2006) eqs 5-10: F = F0 + F1 Re^2 up to the
+  // crossing with F2 + F3 Re, Re = rho U a / mu = Re_m / 2 (U superficial), F = total force / (6 pi mu a U).
+  const double re = 0.5 * re_m;
+  const double w = std::exp(-10.0 * (0.4 - phi) / phi);
+  const double carman = 10.0 * phi / std::pow(1.0 - phi, 3);  // Carman-Kozeny, phi >= 0.4
+  const double root = 1.0 + 3.0 * std::sqrt(phi / 2.0) + 135.0 / 64.0 * phi * std::log(phi);
+  double F0 = carman, F2 = carman;
+  if (phi < 0.4) {
+    F0 =
+        (1.0 - w) * (root + 16.14 * phi) / (1.0 + 0.681 * phi - 8.48 * phi * phi + 8.16 * phi * phi * phi) + w * carman;
+    F2 = (1.0 - w) * (root + 17.89 * phi) / (1.0 + 0.681 * phi - 11.03 * phi * phi + 15.41 * phi * phi * phi) +
+         w * carman;
+  }
+  const double F1 = phi <= 0.1 ? std::sqrt(2.0 / phi) / 40.0 : 0.11 + 0.00051 * std::exp(11.6 * phi);
+  const double F3 = phi < 0.0953 ? 0.9351 * phi + 0.03667 : 0.0673 + 0.212 * phi + 0.0232 / std::pow(1.0 - phi, 5);
+  const double disc = F3 * F3 - 4.0 * F1 * (F0 - F2);
+  const double crossing = disc >= 0.0 ? (F3 + std::sqrt(disc)) / (2.0 * F1) : 0.0;
+  return re <= crossing ? F0 + F1 * re * re : F2 + F3 * re;
+}
+
+double schiller_naumann(double re) { return 1.0 + 0.15 * std::pow(re, 0.687); }
+
+double slides_kf_over_W2(double phi, double re) {
+  // Slides (seed 000 part 1; Mehrabadi et al. 2015): k_f/|<W>|^2 = 2 phi + 2.5 phi (1 - phi)^3 exp(-phi Re_m^(1/2)).
+  return 2.0 * phi + 2.5 * phi * std::pow(1.0 - phi, 3) * std::exp(-phi * std::sqrt(re));
+}
+
+double slides_b11(double phi, double re) {
+  // Slides (seed 000 part 1): b_11 = a/(1 + b e^(-c Re)) exp(-d phi/(1 + e e^(-f Re))).
+  constexpr double a = 0.523, b = 0.303, c = 0.114, d = 3.526, e = 1.809, f = 0.005;
+  return a / (1.0 + b * std::exp(-c * re)) * std::exp(-d * phi / (1.0 + e * std::exp(-f * re)));
+}
+
+namespace {
+
+/// References for a random assembly at (phi, Re_m) and the relative errors of the measured F, k_f/<W>^2, b_11.
+nlohmann::json random_references(double phi, double re_m, double F, double kf_over_W2, double b11) {
+  nlohmann::json ref;
+  ref["tenneti_2011"] = tenneti2011(phi, re_m);
+  ref["relative_error_tenneti"] = F / tenneti2011(phi, re_m) - 1.0;
+  ref["beetstra_2007_total_force"] = beetstra2007(phi, re_m);
+  ref["relative_error_beetstra"] = F / beetstra2007(phi, re_m) - 1.0;
+  ref["hill_koch_ladd_2001"] = hill_koch_ladd2001(phi, re_m);
+  ref["relative_error_hill_koch_ladd"] = F / hill_koch_ladd2001(phi, re_m) - 1.0;
+  const double lo = std::min({tenneti2011(phi, re_m), beetstra2007(phi, re_m), hill_koch_ladd2001(phi, re_m)});
+  const double hi = std::max({tenneti2011(phi, re_m), beetstra2007(phi, re_m), hill_koch_ladd2001(phi, re_m)});
+  ref["drag_bracket"] = {lo, hi};
+  ref["drag_within_bracket"] = F >= lo && F <= hi;
+  ref["slides_kf_over_W2"] = slides_kf_over_W2(phi, re_m);
+  ref["relative_error_kf_W2_normaliser"] = kf_over_W2 / slides_kf_over_W2(phi, re_m) - 1.0;
+  // If the fit's normaliser is (1/2)|<W>|^2, the measured k_f/|<W>|^2 should be half the fit.
+  ref["relative_error_kf_half_W2_normaliser"] = kf_over_W2 / (0.5 * slides_kf_over_W2(phi, re_m)) - 1.0;
+  ref["slides_b11"] = slides_b11(phi, re_m);
+  ref["relative_error_b11"] = b11 / slides_b11(phi, re_m) - 1.0;
+  return ref;
+}
+
+}  // namespace
 
 nlohmann::json mean_and_error(const std::vector<double>& x) {
   nlohmann::json j;
@@ -341,10 +420,11 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
       j["anisotropy"][key] = stat([a, b](const Sample& s) { return s.anisotropy[a][b]; });
     }
   }
-  j["re_m"] = stat([&](const Sample& s) { return s.superficial[0] * D / nu; });
+  const auto norm3 = [](const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); };
+  j["re_m"] = stat([&](const Sample& s) { return norm3(s.superficial) * D / nu; });
   j["k_f"] = stat([](const Sample& s) { return s.k_f; });
   j["k_f_over_W2"] = stat([&](const Sample& s) {
-    const double W = s.fluid_mean[0];
+    const double W = norm3(s.fluid_mean);
     return W != 0 ? s.k_f / (W * W) : 0.0;
   });
   j["dissipation"] = stat([](const Sample& s) { return s.dissipation; });
@@ -371,11 +451,46 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
     }
     ref["relative_error_sangani_acrivos"] = F / sangani_acrivos_sc(phi) - 1.0;
   }
-  if (cfg.arrangement == Arrangement::random) {
-    ref["tenneti_2011"] = tenneti2011(phi, cfg.re_m);
-    ref["relative_error_tenneti"] = F / tenneti2011(phi, cfg.re_m) - 1.0;
+  if (cfg.arrangement == Arrangement::random)
+    ref = random_references(phi, cfg.re_m, F, j["k_f_over_W2"]["mean"].get<double>(),
+                            j["anisotropy"]["xx"]["mean"].get<double>());
+  if (cfg.arrangement == Arrangement::simple_cubic && cfg.convection) {
+    // Rung 6: one sphere in a periodic box against Schiller & Naumann (1933); the box's images are
+    // removed either by Hasimoto's (1959) Stokes-flow factor (exact as phi -> 0 at Re_L = Re L/D -> 0,
+    // an over-correction once the box is larger than the Oseen length D/Re) or by a box-size study.
+    ref["schiller_naumann_1933"] = schiller_naumann(cfg.re_m);
+    ref["relative_error_schiller_naumann"] = F / schiller_naumann(cfg.re_m) - 1.0;
+    ref["hasimoto_corrected_drag"] = F / hasimoto_sc(phi);
+    ref["relative_error_schiller_naumann_hasimoto_corrected"] = F / hasimoto_sc(phi) / schiller_naumann(cfg.re_m) - 1.0;
+    ref["box_over_D"] = cs.grid.length(0) / D;
   }
   j["reference"] = ref;
+  {
+    // Check of the IB force: the stress on control spheres R + 1, 2, 3 h (final state), over the
+    // particles whose control sphere overlaps no other sphere.
+    const Sample& last = samples.back();
+    nlohmann::json ss = nlohmann::json::array();
+    for (double offset : {1.0, 2.0, 3.0}) {
+      const SurfaceStressForces f = surface_stress_forces(solver, offset);
+      double sum = 0.0, sum_ib = 0.0;
+      int n = 0;
+      const double U = norm3(last.superficial);
+      for (std::size_t p = 0; p < f.force.size(); ++p)
+        if (f.valid[p]) {
+          double along = 0.0;  // component along the mean flow, as the IB drag
+          for (int a = 0; a < 3; ++a) along += f.force[p][a] * last.superficial[a] / U;
+          sum += along / (3.0 * std::numbers::pi * cs.settings.rho * nu * D * U);
+          sum_ib += last.drag[p];
+          ++n;
+        }
+      ss.push_back({{"offset_cells", offset},
+                    {"particles", n},
+                    {"drag", n ? nlohmann::json(sum / n) : nlohmann::json(nullptr)},
+                    {"ib_drag", n ? nlohmann::json(sum_ib / n) : nlohmann::json(nullptr)},
+                    {"relative_difference", n ? nlohmann::json(sum / sum_ib - 1.0) : nlohmann::json(nullptr)}});
+    }
+    j["surface_stress_drag"] = ss;
+  }
 
   {
     std::ofstream ts(fs::path(out_dir) / "timeseries.csv");
@@ -390,6 +505,115 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
     write_fields(solver, (fs::path(out_dir) / "fields.h5").string(), (fs::path(out_dir) / "fields.xdmf").string());
   std::ofstream(fs::path(out_dir) / "summary.json") << j.dump(2) << "\n";
   return j;
+}
+
+nlohmann::json combine_realisations(const std::vector<nlohmann::json>& summaries) {
+  if (summaries.empty()) throw std::invalid_argument("combine_realisations: no summaries");
+  // Per-realisation values: the time means of the averaged observables, and the final-state scalars.
+  std::map<std::string, std::vector<double>> values;
+  const auto add = [&](const std::string& key, const nlohmann::json& v) {
+    if (v.is_object() && v.contains("mean") && v["mean"].is_number())
+      values[key].push_back(v["mean"].get<double>());
+    else if (v.is_number())
+      values[key].push_back(v.get<double>());
+  };
+  for (const auto& s : summaries) {
+    for (const char* k :
+         {"drag", "k_f", "k_f_over_W2", "dissipation", "pi_drag", "pi_work", "budget_dissipation_over_pi", "re_m",
+          "parallel_integral_length_over_D", "surface_slip_over_U"})
+      if (s.contains(k)) add(k, s[k]);
+    for (const char* group : {"anisotropy", "reynolds_stress", "mean_pressure_gradient", "fluid_mean_velocity"})
+      if (s.contains(group))
+        for (const auto& [k, v] : s[group].items()) add(std::string(group) + "." + k, v);
+    if (s.contains("surface_stress_drag"))
+      for (const auto& e : s["surface_stress_drag"])
+        if (e["drag"].is_number())
+          add("surface_stress_drag_" + std::to_string(static_cast<int>(e["offset_cells"].get<double>())) + "h",
+              e["drag"]);
+  }
+  nlohmann::json out;
+  const std::size_t n = summaries.size();
+  out["realisations"] = n;
+  for (const auto& [k, x] : values) {
+    double m = 0.0;
+    for (double v : x) m += v;
+    m /= static_cast<double>(x.size());
+    double var = 0.0;
+    for (double v : x) var += (v - m) * (v - m);
+    nlohmann::json q{{"mean", m}, {"values", x}, {"count", x.size()}};
+    // Standard error of the mean over independent realisations: s / sqrt(N), s with N - 1.
+    q["stderr"] =
+        x.size() > 1
+            ? nlohmann::json(std::sqrt(var / static_cast<double>(x.size() - 1) / static_cast<double>(x.size())))
+            : nlohmann::json(nullptr);
+    out["quantities"][k] = q;
+  }
+  const nlohmann::json& first = summaries.front();
+  if (first.contains("derived")) out["derived"] = first["derived"];
+  if (first.contains("derived") && values.count("drag") && values.count("k_f_over_W2") &&
+      values.count("anisotropy.xx")) {
+    const double phi = first["derived"]["solid_fraction"].get<double>();
+    const double re_m = out["quantities"]["re_m"]["mean"].get<double>();
+    out["reference"] = random_references(phi, re_m, out["quantities"]["drag"]["mean"].get<double>(),
+                                         out["quantities"]["k_f_over_W2"]["mean"].get<double>(),
+                                         out["quantities"]["anisotropy.xx"]["mean"].get<double>());
+  }
+  return out;
+}
+
+nlohmann::json run_realisations(const DnsConfig& cfg, const std::string& out_dir, int count,
+                                const DnsProgress& progress, const RunControl& control) {
+  namespace fs = std::filesystem;
+  if (cfg.arrangement != Arrangement::random)
+    throw DnsConfigError(cfg.source + ": realisations need dns.particles.arrangement = \"random\"");
+  // Each realisation's own configuration: the same TOML with its seed, so that its run
+  // directory's config.toml reproduces it. A directory left by an earlier run of the same
+  // case is reused (finished: its summary; stopped: resumed from its checkpoint); one that
+  // holds a different case is refused before anything runs.
+  std::vector<DnsConfig> configs;
+  std::vector<fs::path> dirs;
+  nlohmann::json seeds = nlohmann::json::array();
+  for (int r = 0; r < count; ++r) {
+    const std::uint64_t seed = cfg.seed + static_cast<std::uint64_t>(r);
+    toml::table t = toml::parse(cfg.text, cfg.source);
+    if (!t.contains("dns")) t.insert("dns", toml::table{});
+    toml::table& dns = *t["dns"].as_table();
+    if (!dns.contains("particles")) dns.insert("particles", toml::table{});
+    dns["particles"].as_table()->insert_or_assign("seed", static_cast<std::int64_t>(seed));
+    std::ostringstream text;
+    text << t << "\n";
+    configs.push_back(load_dns_config(text.str(), cfg.source + " (seed " + std::to_string(seed) + ")"));
+    dirs.push_back(fs::path(out_dir) / ("seed_" + std::to_string(seed)));
+    seeds.push_back(seed);
+    if (fs::exists(dirs.back() / "config.toml")) {
+      std::stringstream old;
+      old << std::ifstream(dirs.back() / "config.toml").rdbuf();
+      if (old.str() != configs.back().text)
+        throw DnsConfigError(dirs.back().string() +
+                             " holds a run of a different case (its config.toml differs); choose another --out");
+    }
+  }
+  fs::create_directories(out_dir);
+  std::vector<nlohmann::json> summaries;
+  for (int r = 0; r < count; ++r) {
+    const fs::path& dir = dirs[r];
+    if (fs::exists(dir / "summary.json")) {
+      summaries.push_back(nlohmann::json::parse(std::ifstream(dir / "summary.json")));
+      continue;
+    }
+    RunControl c = control;
+    c.resume = fs::exists(checkpoint_json(dir.string())) && fs::exists(checkpoint_h5(dir.string()));
+    nlohmann::json s = run_dns(configs[r], dir.string(), progress, c);
+    if (!s["complete"].get<bool>())
+      return nlohmann::json{{"complete", false}, {"stopped_in", dir.string()}, {"done", r}};
+    summaries.push_back(s);
+  }
+  nlohmann::json out = combine_realisations(summaries);
+  out["complete"] = true;
+  out["seeds"] = seeds;
+  out["source"] = cfg.source;
+  std::ofstream(fs::path(out_dir) / "realisations.json") << out.dump(2) << "\n";
+  return out;
 }
 
 }  // namespace partflow::dns

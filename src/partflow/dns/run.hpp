@@ -59,5 +59,29 @@ double zick_homsy_sc(double phi);
 double sangani_acrivos_sc(double phi);
 double hasimoto_sc(double phi);
 double tenneti2011(double phi, double re_m);
+/// Beetstra, van der Hoef & Kuipers (2007) lattice-Boltzmann fit, converted to the total force of
+/// TGS11: their F_d excludes the mean-pressure-gradient part, F_d = (1 - phi) F_total, so this returns
+/// F_d / (1 - phi); Re = Re_m (superficial slip, diameter).
+double beetstra2007(double phi, double re_m);
+/// Hill, Koch & Ladd (2001a, b) random arrays, total force over 6 pi mu a U (U superficial), i.e. the
+/// same normalisation as TGS11; their Reynolds number is based on the radius, Re = Re_m / 2. The
+/// piecewise form (F0 + F1 Re^2 below the crossing, F2 + F3 Re above) as assembled by Benyahia,
+/// Syamlal & O'Brien (2006, Powder Technol. 162:166) for 0.01 < phi < 0.6.
+double hill_koch_ladd2001(double phi, double re_m);
+/// Schiller & Naumann (1933): isolated sphere, F = 1 + 0.15 Re^0.687 (Re < 1000).
+double schiller_naumann(double re);
+/// Slides (seed 000 part 1) fits: k_f / |<W>|^2 and b_11.
+double slides_kf_over_W2(double phi, double re_m);
+double slides_b11(double phi, double re_m);
+
+/// Mean and standard error over realisations (sd / sqrt(N), sd with N - 1) of every scalar
+/// observable of a set of summary.json objects (the quantity's time mean in each), with the
+/// values themselves and the references of the first summary.
+nlohmann::json combine_realisations(const std::vector<nlohmann::json>& summaries);
+/// Runs `count` realisations of a random case, seeds cfg.seed, cfg.seed + 1, ..., each into
+/// DIR/seed_<s>/ (a realisation whose summary.json is there is reused, not rerun), and writes
+/// DIR/realisations.json (combine_realisations). Returns that summary.
+nlohmann::json run_realisations(const DnsConfig& cfg, const std::string& out_dir, int count,
+                                const DnsProgress& progress = {}, const RunControl& control = {});
 
 }  // namespace partflow::dns

@@ -96,6 +96,7 @@ double Solver::stable_dt() const {
 void Solver::step(double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("time step must be positive and finite");
   g_step_ = {0, 0, 0};
+  std::fill(pressure_.begin(), pressure_.end(), 0.0);
   for (auto& f : force_) f = {0, 0, 0};
   for (int c = 0; c < 3; ++c) forcing_[c].assign(forced_[c].size(), 0.0);
   for (int s = 0; s < 3; ++s) substage(dt, rk_gamma[s], rk_zeta[s], s == 0);
@@ -132,7 +133,6 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
   // forcing in the sense of Luo et al. 2007 / Breugem 2012: each pass forces the
   // solid nodes of the projected field again, so the no-slip error left by the
   // projection shrinks with every pass).
-  std::fill(pressure_.begin(), pressure_.end(), 0.0);
   for (int pass = 0; pass < settings_.forcing_iterations; ++pass) {
     for (int c = 0; c < 3; ++c) {
       Field& a = work_.c[c];
@@ -174,7 +174,10 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       }
     }
     project(grid_, poisson_, work_, scratch_, adt);
-    for (std::size_t n = 0; n < pressure_.size(); ++n) pressure_[n] += scratch_[n];
+    // RK-weighted like g: sum_s alpha_s p_s is the pressure that balances the step's weighted
+    // right-hand side at the fluid nodes (the substages' p_s and g_s differ at steady state,
+    // because each projection moves momentum between solid and fluid nodes).
+    for (std::size_t n = 0; n < pressure_.size(); ++n) pressure_[n] += alpha * scratch_[n];
   }
   std::swap(u_, work_);
   std::swap(rhs_, rhs_prev_);

@@ -78,7 +78,8 @@ class Solver {
   const SolverSettings& settings() const { return settings_; }
   Velocity& velocity() { return u_; }
   const Velocity& velocity() const { return u_; }
-  /// Kinematic pressure fluctuation p'/rho of the last substage (cell centres).
+  /// Kinematic pressure fluctuation p'/rho of the last step (cell centres), RK-weighted over its
+  /// substages like mean_gradient(): sum_s alpha_s p_s, the pressure that goes with that g.
   const Field& pressure() const { return pressure_; }
   /// Mean pressure gradient g of the last step (per unit mass, RK-weighted over its substages).
   const std::array<double, 3>& mean_gradient() const { return g_step_; }

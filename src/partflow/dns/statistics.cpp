@@ -237,3 +237,65 @@ double FlowStatistics::parallel_integral_length(const Solver& s) const {
 }
 
 }  // namespace partflow::dns
+
+namespace partflow::dns {
+
+SurfaceStressForces surface_stress_forces(const Solver& s, double offset_cells, int points) {
+  const Grid& g = s.grid();
+  const SphereAssembly& sp = s.spheres();
+  const SolverSettings& set = s.settings();
+  const Velocity& u = s.velocity();
+  const double R = sp.radius(), h = g.h;
+  const double Rc = R + offset_cells * h;
+  const double mu = set.rho * set.nu;
+  const double area = 4.0 * std::numbers::pi * Rc * Rc / points;
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  const auto& gradient = s.mean_gradient();  // RK-weighted, as pressure()
+  SurfaceStressForces out;
+  out.force.assign(sp.centres.size(), {0, 0, 0});
+  out.valid.assign(sp.centres.size(), 2.0 * Rc < sp.box);
+  for (std::size_t p = 0; p < sp.centres.size(); ++p)
+    for (std::size_t q = 0; q < sp.centres.size(); ++q) {
+      if (q == p) continue;
+      const auto d = sp.displacement(sp.centres[q], p);
+      if (std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) < R + Rc) out.valid[p] = false;
+    }
+  const auto wrap = [&](std::array<double, 3> x) {
+    for (int a = 0; a < 3; ++a) x[a] -= sp.box * std::floor(x[a] / sp.box);
+    return x;
+  };
+  for (std::size_t p = 0; p < sp.centres.size(); ++p) {
+    if (!out.valid[p]) continue;
+    std::array<double, 3> F{};
+    for (int m = 0; m < points; ++m) {
+      const double z = 1.0 - 2.0 * (m + 0.5) / points, rho = std::sqrt(1.0 - z * z), az = golden * m;
+      const std::array<double, 3> n{rho * std::cos(az), rho * std::sin(az), z};
+      std::array<double, 3> x{};
+      for (int a = 0; a < 3; ++a) x[a] = sp.centres[p][a] + Rc * n[a];
+      const double pressure = interpolate(g, s.pressure(), 3, wrap(x));  // p'/rho_f
+      std::array<double, 3> v{};
+      std::array<std::array<double, 3>, 3> grad{};  // grad[c][d] = du_c/dx_d
+      for (int c = 0; c < 3; ++c) {
+        v[c] = interpolate(g, u.c[c], c, wrap(x));
+        for (int d = 0; d < 3; ++d) {
+          std::array<double, 3> xp = x, xm = x;
+          xp[d] += 0.5 * h;
+          xm[d] -= 0.5 * h;
+          grad[c][d] = (interpolate(g, u.c[c], c, wrap(xp)) - interpolate(g, u.c[c], c, wrap(xm))) / h;
+        }
+      }
+      const double un = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+      for (int c = 0; c < 3; ++c) {
+        double t = -set.rho * pressure * n[c];
+        for (int d = 0; d < 3; ++d) t += mu * (grad[c][d] + grad[d][c]) * n[d];
+        if (set.convection) t -= set.rho * v[c] * un;
+        F[c] += t * area;
+      }
+    }
+    const double enclosed = 4.0 / 3.0 * std::numbers::pi * Rc * Rc * Rc;
+    for (int c = 0; c < 3; ++c) out.force[p][c] = F[c] + set.rho * gradient[c] * enclosed;
+  }
+  return out;
+}
+
+}  // namespace partflow::dns

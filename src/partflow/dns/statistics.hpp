@@ -64,4 +64,20 @@ class FlowStatistics {
 /// Trilinear interpolation of staggered component c at x (periodic).
 double interpolate(const Grid& g, const Field& f, int c, const std::array<double, 3>& x);
 
+/// Force on each particle from the stress on a concentric control sphere of radius
+/// R_c = R + offset h (a check on the IB force, which comes from the forcing instead).
+/// Momentum balance of the fluid shell between the sphere and the control surface at
+/// steady state (e.g. Batchelor 1967 section 3.2; the mean-pressure part as in TGS11 eq 8):
+///   F = oint_{S_c} (-p' n + mu (grad u + grad u^T) n - rho u (u.n)) dA + rho g (4/3) pi R_c^3,
+/// with p' the pressure fluctuation, g = -grad<P>/rho_f acting on the shell fluid and, through
+/// the mean pressure, on the particle. Pressure and velocity are trilinear from the grid,
+/// velocity gradients central differences of interpolants over +-h/2; the surface is a
+/// Fibonacci lattice of `points` points with equal weights. `valid[p]` is false where the
+/// control sphere overlaps another sphere or its own periodic image (the balance then does not hold).
+struct SurfaceStressForces {
+  std::vector<std::array<double, 3>> force;  // N, per particle
+  std::vector<bool> valid;
+};
+SurfaceStressForces surface_stress_forces(const Solver& s, double offset_cells, int points = 4000);
+
 }  // namespace partflow::dns

@@ -37,6 +37,9 @@ std::vector<BadDnsInput> bad_dns_inputs() {
       {"[dns.solver]\nx = 1\n", {"[dns.solver]", "particles, fluid, grid"}},
       {"[system]\nparticles = 3\n", {"[system]", "[dns.*]"}},
       {"[dns.output]\nfields = 1\n", {"dns.output.fields", "true or false"}},
+      {"[dns.fluid]\ndirection = [0, 0, 0]\n", {"dns.fluid.direction", "[0, 0, 0]", "not all zero"}},
+      {"[dns.fluid]\ndirection = [1.0, 2.0]\n", {"dns.fluid.direction", "three numbers"}},
+      {"[dns.fluid]\ndirection = [1.0, \"y\", 0.0]\n", {"dns.fluid.direction", "\"y\"", "three numbers"}},
   };
 }
 
@@ -46,6 +49,11 @@ TEST(DnsConfig, DefaultsAndDerivedCase) {
   EXPECT_EQ(cs.grid.n[0], 16);  // L = D (pi / (6 * 0.125))^(1/3) = 1.612 D at D/dx = 10
   EXPECT_NEAR(cs.solid_fraction, 0.125, 1e-12);
   EXPECT_NEAR(cs.superficial, 0.01, 1e-15);  // Re_m nu / D with nu = mu / rho = 1
+  // The mean flow direction is normalised; the target is U along it.
+  const DnsCase tilted = make_case(load_dns_config("[dns.fluid]\ndirection = [3, 0, 4]\n", "t"));
+  EXPECT_NEAR(tilted.settings.target_mean[0], 0.006, 1e-15);
+  EXPECT_NEAR(tilted.settings.target_mean[1], 0.0, 1e-15);
+  EXPECT_NEAR(tilted.settings.target_mean[2], 0.008, 1e-15);
 }
 
 TEST(DnsConfig, EveryBadInputIsNamedWithItsValueAndRange) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 
 #include "partflow/dns/run.hpp"
 
@@ -18,6 +19,7 @@ struct SteadyState {
   Sample last;
   bool steady = false;
   double cells_per_diameter = 0;
+  std::array<double, 3> surface_drag{};  // F from the stress on control spheres R + 1, 2, 3 h
 };
 
 /// Runs a simple cubic Stokes case to steady state (cached per (phi, D/dx, ib)).
@@ -34,7 +36,13 @@ const SteadyState& stokes_sc(double phi, int cells_per_diameter, const char* ib 
   Solver solver(cs.grid, cs.spheres, cs.settings);
   const FlowStatistics stats(solver);
   const Integration run = integrate(cfg, solver, stats);
-  SteadyState s{run.samples.back(), run.steady, cfg.diameter / cs.grid.h};
+  SteadyState s{run.samples.back(), run.steady, cfg.diameter / cs.grid.h, {}};
+  const double U = s.last.superficial[0];
+  for (int o = 0; o < 3; ++o) {
+    const SurfaceStressForces f = surface_stress_forces(solver, o + 1.0);
+    EXPECT_TRUE(f.valid[0]);
+    s.surface_drag[o] = f.force[0][0] / (3.0 * std::numbers::pi * U);  // mu = D = 1
+  }
   std::printf("phi = %.3f, D/dx = %.2f (%s): K = %.4f, dissipation/Pi = %.4f, budget residual %.2e, steady %d\n", phi,
               s.cells_per_diameter, ib, s.last.drag_mean, s.last.dissipation / s.last.pi_drag,
               (s.last.pi_work + s.last.ib_power - s.last.grid_dissipation) / s.last.grid_dissipation, s.steady);
@@ -103,6 +111,27 @@ TEST(DnsBudget, EnergyBudgetAtSteadyState) {
   EXPECT_GT(R10, R15);
   EXPECT_GT(R15, 1.0);
   EXPECT_NEAR(extrapolated, 1.0, 0.015);
+}
+
+TEST(DnsSurfaceStress, ControlSurfaceForceAgreesWithTheImmersedBoundaryForce) {
+  // The IB force is the forcing impulse on the solid nodes (= rho g L^3 at steady state); this
+  // one is the pressure and viscous stress on a control sphere in the fluid plus rho g V_c. Two
+  // routes to the force (docs/validation/prdns.md: +0.10% to +0.16% at D/dx = 10, +0.03% to
+  // +0.04% at 15, for R_c = R + 1..3 h). With the pressure of the last RK substage instead of the
+  // RK-weighted one that goes with g, the difference is -1% to -2% and grows with resolution.
+  const SteadyState& c10 = stokes_sc(0.125, 10);
+  const SteadyState& c15 = stokes_sc(0.125, 15);
+  double worst10 = 0.0, worst15 = 0.0;
+  for (int o = 0; o < 3; ++o) {
+    const double d10 = c10.surface_drag[o] / c10.last.drag_mean - 1.0;
+    const double d15 = c15.surface_drag[o] / c15.last.drag_mean - 1.0;
+    std::printf("R + %d h: surface-stress F / IB F - 1 = %+.5f (D/dx 10), %+.5f (15)\n", o + 1, d10, d15);
+    worst10 = std::max(worst10, std::abs(d10));
+    worst15 = std::max(worst15, std::abs(d15));
+  }
+  EXPECT_LT(worst10, 3e-3);
+  EXPECT_LT(worst15, 1e-3);
+  EXPECT_LT(worst15, 0.5 * worst10);
 }
 
 }  // namespace
