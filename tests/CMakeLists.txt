@@ -37,6 +37,6 @@ target_compile_definitions(partflow_dns_tests PRIVATE PARTFLOW_BINARY="$<TARGET_
 # One thread: the cases are small, and spinning OpenMP threads on a busy CI box cost more than they give.
 gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-DnsValidation.*"
                      PROPERTIES LABELS dns ENVIRONMENT OMP_NUM_THREADS=1)
-# The PR-DNS validation tier (tens of seconds): label validation as well.
+# The PR-DNS validation tier (tens of seconds of wall time): label validation (ctest -L validation -R Dns).
 gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "DnsValidation.*"
-                     PROPERTIES LABELS "dns;validation" ENVIRONMENT OMP_NUM_THREADS=1)
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
