@@ -91,8 +91,9 @@ TEST(DnsCli, RealisationsAreRunAveragedAndReused) {
   fs::create_directories(dir);
   // Two spheres at phi = 0.1, D/dx = 5 (14^3 cells), a short Stokes run: a smoke test of the driver.
   const fs::path cfg = dir / "case.toml";
-  std::ofstream(cfg) << "[dns.particles]\narrangement = \"random\"\ncount = 2\nsolid_fraction = 0.1\nseed = 7\n"
-                        "[dns.grid]\ncells_per_diameter = 5\n[dns.run]\nend_time = 0.05\n[dns.output]\nfields = false\n";
+  std::ofstream(cfg)
+      << "[dns.particles]\narrangement = \"random\"\ncount = 2\nsolid_fraction = 0.1\nseed = 7\n"
+         "[dns.grid]\ncells_per_diameter = 5\n[dns.run]\nend_time = 0.05\n[dns.output]\nfields = false\n";
   const fs::path out = dir / "out";
   ASSERT_EQ(run("dns " + cfg.string() + " --threads 1 -q --realisations 3 --out " + out.string()), 0);
   const auto r = nlohmann::json::parse(std::ifstream(out / "realisations.json"));
