@@ -81,6 +81,9 @@ int report_realisations(const nlohmann::json& r, const std::string& dir, bool qu
                 f["slides_kf_over_W2"].get<double>(), 100 * f["relative_error_kf_W2_normaliser"].get<double>(),
                 100 * f["relative_error_kf_half_W2_normaliser"].get<double>(), f["slides_b11"].get<double>(),
                 100 * f["relative_error_b11"].get<double>());
+    const auto& l = f["implied_dissipation_length_over_D"];
+    std::printf("  implied dissipation length l/D: Kolmogorov scaling %.4g, Taylor scaling %.4g\n",
+                l["kolmogorov"].get<double>(), l["taylor"].get<double>());
   }
   std::printf("  outputs in %s/ (realisations.json, seed_*/)\n", dir.c_str());
   return 0;

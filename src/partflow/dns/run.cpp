@@ -97,6 +97,14 @@ double slides_b11(double phi, double re) {
   return a / (1.0 + b * std::exp(-c * re)) * std::exp(-d * phi / (1.0 + e * std::exp(-f * re)));
 }
 
+DissipationLengths implied_dissipation_lengths(double phi, double re_m, double F, double kf_over_W2) {
+  const double k_over_E = 2.0 * kf_over_W2;  // E = (1/2)|<W>|^2
+  DissipationLengths l;
+  l.kolmogorov = std::pow(k_over_E, 1.5) * re_m / (36.0 * std::sqrt(2.0) * phi * (1.0 - phi) * (1.0 - phi) * F);
+  l.taylor = std::sqrt(k_over_E / (18.0 * phi * (1.0 - phi) * F));
+  return l;
+}
+
 namespace {
 
 /// References for a random assembly at (phi, Re_m) and the relative errors of the measured F, k_f/<W>^2, b_11.
@@ -118,6 +126,8 @@ nlohmann::json random_references(double phi, double re_m, double F, double kf_ov
   ref["relative_error_kf_half_W2_normaliser"] = kf_over_W2 / (0.5 * slides_kf_over_W2(phi, re_m)) - 1.0;
   ref["slides_b11"] = slides_b11(phi, re_m);
   ref["relative_error_b11"] = b11 / slides_b11(phi, re_m) - 1.0;
+  const DissipationLengths l = implied_dissipation_lengths(phi, re_m, F, kf_over_W2);
+  ref["implied_dissipation_length_over_D"] = {{"kolmogorov", l.kolmogorov}, {"taylor", l.taylor}};
   return ref;
 }
 
@@ -527,9 +537,10 @@ nlohmann::json combine_realisations(const std::vector<nlohmann::json>& summaries
         for (const auto& [k, v] : s[group].items()) add(std::string(group) + "." + k, v);
     if (s.contains("surface_stress_drag"))
       for (const auto& e : s["surface_stress_drag"])
-        if (e["drag"].is_number())
-          add("surface_stress_drag_" + std::to_string(static_cast<int>(e["offset_cells"].get<double>())) + "h",
-              e["drag"]);
+        if (e["relative_difference"].is_number())  // over the particles that count in each realisation
+          add("surface_stress_over_ib_minus_1_" + std::to_string(static_cast<int>(e["offset_cells"].get<double>())) +
+                  "h",
+              e["relative_difference"]);
   }
   nlohmann::json out;
   const std::size_t n = summaries.size();

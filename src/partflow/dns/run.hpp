@@ -73,6 +73,14 @@ double schiller_naumann(double re);
 /// Slides (seed 000 part 1) fits: k_f / |<W>|^2 and b_11.
 double slides_kf_over_W2(double phi, double re_m);
 double slides_b11(double phi, double re_m);
+/// The slides' scaling analysis (seed 000 part 1, "Multiphase turbulence dissipation models"): the
+/// dissipation length l_diss/D implied by k_f, F and Pi = rho_f (1 - phi) eps_f under Kolmogorov
+/// scaling eps ~ k^(3/2)/l, (k/E)^(3/2) = (l/D) 36 sqrt(2) phi (1 - phi)^2 F / Re_m, and under Taylor
+/// scaling eps ~ 2 nu k / l^2, k/E = (l/D)^2 18 phi (1 - phi) F, with E = (1/2)|<W>|^2.
+struct DissipationLengths {
+  double kolmogorov = 0.0, taylor = 0.0;  // l_diss / D
+};
+DissipationLengths implied_dissipation_lengths(double phi, double re_m, double F, double kf_over_W2);
 
 /// Mean and standard error over realisations (sd / sqrt(N), sd with N - 1) of every scalar
 /// observable of a set of summary.json objects (the quantity's time mean in each), with the

@@ -45,6 +45,19 @@ TEST(DnsReferences, SchillerNaumannAndTheSlidesFits) {
   EXPECT_NEAR(slides_b11(0.4, 100), 0.2670, 1e-4);
 }
 
+TEST(DnsReferences, ImpliedDissipationLengthsOfTheSlidesScalingAnalysis) {
+  // By hand at phi = 0.2, Re_m = 20, F = 8.279, k_f/|W|^2 = 0.2765 (k/E = 0.553):
+  // Taylor sqrt(0.553 / (18 * 0.2 * 0.8 * 8.279)) = 0.1523;
+  // Kolmogorov 0.553^1.5 * 20 / (36 sqrt(2) * 0.2 * 0.64 * 8.279) = 0.1524.
+  const DissipationLengths l = implied_dissipation_lengths(0.2, 20.0, 8.279, 0.2765);
+  EXPECT_NEAR(l.taylor, 0.1523, 2e-4);
+  EXPECT_NEAR(l.kolmogorov, 0.1524, 2e-4);
+  // Kolmogorov's length is proportional to Re_m at fixed k/E and F, Taylor's independent of it.
+  const DissipationLengths s = implied_dissipation_lengths(0.2, 0.01, 8.279, 0.2765);
+  EXPECT_NEAR(s.kolmogorov / l.kolmogorov, 0.01 / 20.0, 1e-12);
+  EXPECT_NEAR(s.taylor, l.taylor, 1e-12);
+}
+
 nlohmann::json fake_summary(double drag, double b11) {
   nlohmann::json s;
   s["drag"] = {{"mean", drag}, {"stderr", 1e-4}};
