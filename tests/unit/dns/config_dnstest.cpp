@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dns_test_support.hpp"
 #include "partflow/dns/config.hpp"
 
 namespace partflow::dns {
@@ -85,11 +86,6 @@ TEST(DnsConfig, EveryExampleLoads) {
 #ifdef PARTFLOW_BINARY
 namespace fs = std::filesystem;
 
-int run(const std::string& args) {
-  const int rc = std::system((std::string(PARTFLOW_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 TEST(DnsCli, BadInputExitsWithTwoAndWritesNothing) {
   if (!fs::exists(PARTFLOW_BINARY)) GTEST_SKIP() << "partflow not built";
   const fs::path dir = fs::temp_directory_path() / "partflow_dns_cli_bad";
@@ -100,7 +96,7 @@ TEST(DnsCli, BadInputExitsWithTwoAndWritesNothing) {
     const fs::path cfg = dir / ("bad" + std::to_string(i) + ".toml");
     std::ofstream(cfg) << bad[i].text;
     const fs::path out = dir / ("out" + std::to_string(i));
-    EXPECT_EQ(run("dns " + cfg.string() + " --out " + out.string()), 2) << bad[i].text;
+    EXPECT_EQ(run_partflow("dns " + cfg.string() + " --out " + out.string()), 2) << bad[i].text;
     EXPECT_FALSE(fs::exists(out / "summary.json"));
   }
   fs::remove_all(dir);
@@ -110,7 +106,7 @@ TEST(DnsCli, RunsTheDefaultCaseAndWritesSummaryAndFields) {
   if (!fs::exists(PARTFLOW_BINARY)) GTEST_SKIP() << "partflow not built";
   const fs::path out = fs::temp_directory_path() / "partflow_dns_cli_default";
   fs::remove_all(out);
-  ASSERT_EQ(run("dns --threads 1 --quiet --out " + out.string()), 0);
+  ASSERT_EQ(run_partflow("dns --threads 1 --quiet --out " + out.string()), 0);
   std::ifstream in(out / "summary.json");
   const auto s = nlohmann::json::parse(in);
   EXPECT_TRUE(s["complete"].get<bool>());
@@ -120,8 +116,8 @@ TEST(DnsCli, RunsTheDefaultCaseAndWritesSummaryAndFields) {
   EXPECT_TRUE(fs::exists(out / "fields.xdmf"));
   EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
   // A second run into the same directory is refused (exit 2) without --force.
-  EXPECT_EQ(run("dns --threads 1 --quiet --out " + out.string()), 2);
-  EXPECT_EQ(run("dns --help"), 0);
+  EXPECT_EQ(run_partflow("dns --threads 1 --quiet --out " + out.string()), 2);
+  EXPECT_EQ(run_partflow("dns --help"), 0);
   fs::remove_all(out);
 }
 
@@ -131,15 +127,16 @@ TEST(DnsCli, StopAndResumeIsBitIdentical) {
   const fs::path b = fs::temp_directory_path() / "partflow_dns_cli_resumed";
   fs::remove_all(a);
   fs::remove_all(b);
-  ASSERT_EQ(run("dns --threads 1 -q --out " + a.string()), 0);
-  ASSERT_EQ(run("dns --threads 1 -q --out " + b.string() + " --stop-at-step 100"), 3);
+  ASSERT_EQ(run_partflow("dns --threads 1 -q --out " + a.string()), 0);
+  ASSERT_EQ(run_partflow("dns --threads 1 -q --out " + b.string() + " --stop-at-step 100"), 3);
   EXPECT_FALSE(fs::exists(b / "summary.json"));
-  EXPECT_EQ(run("dns --threads 1 -q --resume " + b.string() + " --out x"), 0);  // --out is ignored with --resume
+  EXPECT_EQ(run_partflow("dns --threads 1 -q --resume " + b.string() + " --out x"),
+            0);  // --out is ignored with --resume
   const auto sa = nlohmann::json::parse(std::ifstream(a / "summary.json"));
   const auto sb = nlohmann::json::parse(std::ifstream(b / "summary.json"));
   EXPECT_EQ(sa["steps"], sb["steps"]);
   for (const char* k : {"drag", "k_f", "dissipation", "pi_drag"}) EXPECT_EQ(sa[k]["mean"], sb[k]["mean"]) << k;
-  EXPECT_EQ(run("dns --threads 1 -q --resume " + b.string()), 2);  // already complete
+  EXPECT_EQ(run_partflow("dns --threads 1 -q --resume " + b.string()), 2);  // already complete
   fs::remove_all(a);
   fs::remove_all(b);
 }

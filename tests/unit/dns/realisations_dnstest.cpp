@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "dns_test_support.hpp"
 #include "partflow/dns/run.hpp"
 
 namespace partflow::dns {
@@ -92,11 +93,6 @@ TEST(DnsRealisations, MeanAndStandardErrorOverRealisations) {
 #ifdef PARTFLOW_BINARY
 namespace fs = std::filesystem;
 
-int run(const std::string& args) {
-  const int rc = std::system((std::string(PARTFLOW_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 TEST(DnsCli, RealisationsAreRunAveragedAndReused) {
   if (!fs::exists(PARTFLOW_BINARY)) GTEST_SKIP() << "partflow not built";
   const fs::path dir = fs::temp_directory_path() / "partflow_dns_cli_realisations";
@@ -108,7 +104,7 @@ TEST(DnsCli, RealisationsAreRunAveragedAndReused) {
       << "[dns.particles]\narrangement = \"random\"\ncount = 2\nsolid_fraction = 0.1\nseed = 7\n"
          "[dns.grid]\ncells_per_diameter = 5\n[dns.run]\nend_time = 0.05\n[dns.output]\nfields = false\n";
   const fs::path out = dir / "out";
-  ASSERT_EQ(run("dns " + cfg.string() + " --threads 1 -q --realisations 3 --out " + out.string()), 0);
+  ASSERT_EQ(run_partflow("dns " + cfg.string() + " --threads 1 -q --realisations 3 --out " + out.string()), 0);
   const auto r = nlohmann::json::parse(std::ifstream(out / "realisations.json"));
   EXPECT_EQ(r["seeds"], nlohmann::json({7, 8, 9}));
   double sum = 0.0;
@@ -127,16 +123,16 @@ TEST(DnsCli, RealisationsAreRunAveragedAndReused) {
   EXPECT_TRUE(r["reference"].contains("beetstra_2007_total_force"));
   // The same command again reuses the finished realisations (nothing is rerun).
   const auto stamp = fs::last_write_time(out / "seed_8" / "summary.json");
-  ASSERT_EQ(run("dns " + cfg.string() + " --threads 1 -q --realisations 3 --out " + out.string()), 0);
+  ASSERT_EQ(run_partflow("dns " + cfg.string() + " --threads 1 -q --realisations 3 --out " + out.string()), 0);
   EXPECT_EQ(fs::last_write_time(out / "seed_8" / "summary.json"), stamp);
   // A different case into the same directory is refused before anything runs.
   const fs::path cfg2 = dir / "case2.toml";
   std::ofstream(cfg2) << "[dns.particles]\narrangement = \"random\"\ncount = 2\nsolid_fraction = 0.12\nseed = 7\n"
                          "[dns.grid]\ncells_per_diameter = 5\n[dns.run]\nend_time = 0.05\n";
-  EXPECT_EQ(run("dns " + cfg2.string() + " -q --realisations 3 --out " + out.string()), 2);
+  EXPECT_EQ(run_partflow("dns " + cfg2.string() + " -q --realisations 3 --out " + out.string()), 2);
   // Bad uses: not a random arrangement; N out of range.
-  EXPECT_EQ(run("dns -q --realisations 3 --out " + (dir / "sc").string()), 2);
-  EXPECT_EQ(run("dns " + cfg.string() + " -q --realisations -2 --out " + (dir / "neg").string()), 2);
+  EXPECT_EQ(run_partflow("dns -q --realisations 3 --out " + (dir / "sc").string()), 2);
+  EXPECT_EQ(run_partflow("dns " + cfg.string() + " -q --realisations -2 --out " + (dir / "neg").string()), 2);
   EXPECT_FALSE(fs::exists(dir / "sc" / "realisations.json"));
   fs::remove_all(dir);
 }

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "dns_test_support.hpp"
 #include "partflow/dns/run.hpp"
 
 namespace partflow::dns {
@@ -20,11 +21,7 @@ double single_sphere_drag(double box_over_D, const char* direction) {
   const std::string toml = "[dns.particles]\nsolid_fraction = " + std::to_string(phi) +
                            "\n[dns.fluid]\nre_m = 10\nconvection = true\ndirection = " + direction +
                            "\n[dns.grid]\ncells_per_diameter = 8\n[dns.run]\nend_time = 3.0\nsteady_rate = 1e-3\n";
-  const DnsConfig cfg = load_dns_config(toml, "single sphere");
-  const DnsCase cs = make_case(cfg);
-  Solver solver(cs.grid, cs.spheres, cs.settings);
-  const FlowStatistics stats(solver);
-  const Integration run = integrate(cfg, solver, stats);
+  const Integration run = run_case(toml, "single sphere").run;
   EXPECT_TRUE(run.steady) << "L = " << box_over_D << " D";
   std::printf("single sphere, Re = 10, L = %g D, direction %s: F = %.4f\n", box_over_D, direction,
               run.samples.back().drag_mean);

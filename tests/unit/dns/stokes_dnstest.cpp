@@ -10,6 +10,7 @@
 #include <map>
 #include <numbers>
 
+#include "dns_test_support.hpp"
 #include "partflow/dns/run.hpp"
 
 namespace partflow::dns {
@@ -31,12 +32,9 @@ const SteadyState& stokes_sc(double phi, int cells_per_diameter, const char* ib 
                            "\n[dns.grid]\ncells_per_diameter = " + std::to_string(cells_per_diameter) +
                            "\n[dns.numerics]\nimmersed_boundary = \"" + ib +
                            "\"\n[dns.run]\nend_time = 2.0\nsteady_rate = 1e-5\n";
-  const DnsConfig cfg = load_dns_config(toml, "test");
-  const DnsCase cs = make_case(cfg);
-  Solver solver(cs.grid, cs.spheres, cs.settings);
-  const FlowStatistics stats(solver);
-  const Integration run = integrate(cfg, solver, stats);
-  SteadyState s{run.samples.back(), run.steady, cfg.diameter / cs.grid.h, {}};
+  const CaseRun c = run_case(toml, "test");
+  const Solver& solver = *c.solver;
+  SteadyState s{c.run.samples.back(), c.run.steady, c.cfg.diameter / c.cs.grid.h, {}};
   const double U = s.last.superficial[0];
   for (int o = 0; o < 3; ++o) {
     const SurfaceStressForces f = surface_stress_forces(solver, o + 1.0);
