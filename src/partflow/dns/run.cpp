@@ -49,8 +49,10 @@ double tenneti2011(double phi, double re) {
 }
 
 double beetstra2007(double phi, double re) {
-  // Beetstra, van der Hoef & Kuipers (2007, AIChE J. 53:489) eq 18 (the Stokes part is van der Hoef,
-  // Beetstra & Kuipers 2005, J. Fluid Mech. 528:233): F_d / (3 pi mu D U) with U superficial,
+  // Beetstra, van der Hoef & Kuipers (2007, AIChE J. 53:489), their monodisperse fit (the Stokes part
+  // is van der Hoef, Beetstra & Kuipers 2005, J. Fluid Mech. 528:233; coefficients as widely reproduced,
+  // e.g. OpenFOAM's Beetstra drag model; equation numbers not checked against the paper here):
+  // F_d / (3 pi mu D U) with U superficial,
   // Re = rho U D / mu. F_d excludes the mean-pressure-gradient (buoyancy-like) part of the force,
   // F_d = (1 - phi) F_total: their dense limit 10 phi/(1 - phi)^2 is (1 - phi) times the
   // Carman-Kozeny total force 10 phi/(1 - phi)^3 of Hill, Koch & Ladd. Returned: F_d / (1 - phi).
@@ -64,8 +66,11 @@ double beetstra2007(double phi, double re) {
 
 double hill_koch_ladd2001(double phi, double re_m) {
   // Hill, Koch & Ladd (2001a, J. Fluid Mech. 448:213, Stokes limit; 2001b, 448:243, first inertial
-  // effects) as combined by Benyahia, Syamlal & O'Brien (2006) eqs 5-10: F = F0 + F1 Re^2 up to the
-  // crossing with F2 + F3 Re, Re = rho U a / mu = Re_m / 2 (U superficial), F = total force / (6 pi mu a U).
+  // effects) as combined by Benyahia, Syamlal & O'Brien (2006): F = F0 + F1 Re^2 up to the crossing
+  // with F2 + F3 Re, Re = rho U a / mu = Re_m / 2 (U superficial), F = total force / (6 pi mu a U).
+  // Transcribed from secondary sources, not checked against the papers here: one public code has
+  // 17.14 for the 16.14 of F0 (+4.4% in F0 at phi = 0.2); 16.14 is kept: with it HKL and Beetstra,
+  // two independent lattice-Boltzmann fits, agree within 0.5% at phi = 0.2.
   const double re = 0.5 * re_m;
   const double w = std::exp(-10.0 * (0.4 - phi) / phi);
   const double carman = 10.0 * phi / std::pow(1.0 - phi, 3);  // Carman-Kozeny, phi >= 0.4
