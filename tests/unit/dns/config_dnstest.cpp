@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dns_test_support.hpp"
 #include "partflow/dns/config.hpp"
 
 namespace partflow::dns {
@@ -37,6 +38,9 @@ std::vector<BadDnsInput> bad_dns_inputs() {
       {"[dns.solver]\nx = 1\n", {"[dns.solver]", "particles, fluid, grid"}},
       {"[system]\nparticles = 3\n", {"[system]", "[dns.*]"}},
       {"[dns.output]\nfields = 1\n", {"dns.output.fields", "true or false"}},
+      {"[dns.fluid]\ndirection = [0, 0, 0]\n", {"dns.fluid.direction", "[0, 0, 0]", "not all zero"}},
+      {"[dns.fluid]\ndirection = [1.0, 2.0]\n", {"dns.fluid.direction", "three numbers"}},
+      {"[dns.fluid]\ndirection = [1.0, \"y\", 0.0]\n", {"dns.fluid.direction", "\"y\"", "three numbers"}},
   };
 }
 
@@ -46,6 +50,11 @@ TEST(DnsConfig, DefaultsAndDerivedCase) {
   EXPECT_EQ(cs.grid.n[0], 16);  // L = D (pi / (6 * 0.125))^(1/3) = 1.612 D at D/dx = 10
   EXPECT_NEAR(cs.solid_fraction, 0.125, 1e-12);
   EXPECT_NEAR(cs.superficial, 0.01, 1e-15);  // Re_m nu / D with nu = mu / rho = 1
+  // The mean flow direction is normalised; the target is U along it.
+  const DnsCase tilted = make_case(load_dns_config("[dns.fluid]\ndirection = [3, 0, 4]\n", "t"));
+  EXPECT_NEAR(tilted.settings.target_mean[0], 0.006, 1e-15);
+  EXPECT_NEAR(tilted.settings.target_mean[1], 0.0, 1e-15);
+  EXPECT_NEAR(tilted.settings.target_mean[2], 0.008, 1e-15);
 }
 
 TEST(DnsConfig, EveryBadInputIsNamedWithItsValueAndRange) {
@@ -77,11 +86,6 @@ TEST(DnsConfig, EveryExampleLoads) {
 #ifdef PARTFLOW_BINARY
 namespace fs = std::filesystem;
 
-int run(const std::string& args) {
-  const int rc = std::system((std::string(PARTFLOW_BINARY) + " " + args + " > /dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 TEST(DnsCli, BadInputExitsWithTwoAndWritesNothing) {
   if (!fs::exists(PARTFLOW_BINARY)) GTEST_SKIP() << "partflow not built";
   const fs::path dir = fs::temp_directory_path() / "partflow_dns_cli_bad";
@@ -92,7 +96,7 @@ TEST(DnsCli, BadInputExitsWithTwoAndWritesNothing) {
     const fs::path cfg = dir / ("bad" + std::to_string(i) + ".toml");
     std::ofstream(cfg) << bad[i].text;
     const fs::path out = dir / ("out" + std::to_string(i));
-    EXPECT_EQ(run("dns " + cfg.string() + " --out " + out.string()), 2) << bad[i].text;
+    EXPECT_EQ(run_partflow("dns " + cfg.string() + " --out " + out.string()), 2) << bad[i].text;
     EXPECT_FALSE(fs::exists(out / "summary.json"));
   }
   fs::remove_all(dir);
@@ -102,7 +106,7 @@ TEST(DnsCli, RunsTheDefaultCaseAndWritesSummaryAndFields) {
   if (!fs::exists(PARTFLOW_BINARY)) GTEST_SKIP() << "partflow not built";
   const fs::path out = fs::temp_directory_path() / "partflow_dns_cli_default";
   fs::remove_all(out);
-  ASSERT_EQ(run("dns --threads 1 --quiet --out " + out.string()), 0);
+  ASSERT_EQ(run_partflow("dns --threads 1 --quiet --out " + out.string()), 0);
   std::ifstream in(out / "summary.json");
   const auto s = nlohmann::json::parse(in);
   EXPECT_TRUE(s["complete"].get<bool>());
@@ -112,8 +116,8 @@ TEST(DnsCli, RunsTheDefaultCaseAndWritesSummaryAndFields) {
   EXPECT_TRUE(fs::exists(out / "fields.xdmf"));
   EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
   // A second run into the same directory is refused (exit 2) without --force.
-  EXPECT_EQ(run("dns --threads 1 --quiet --out " + out.string()), 2);
-  EXPECT_EQ(run("dns --help"), 0);
+  EXPECT_EQ(run_partflow("dns --threads 1 --quiet --out " + out.string()), 2);
+  EXPECT_EQ(run_partflow("dns --help"), 0);
   fs::remove_all(out);
 }
 
@@ -123,15 +127,16 @@ TEST(DnsCli, StopAndResumeIsBitIdentical) {
   const fs::path b = fs::temp_directory_path() / "partflow_dns_cli_resumed";
   fs::remove_all(a);
   fs::remove_all(b);
-  ASSERT_EQ(run("dns --threads 1 -q --out " + a.string()), 0);
-  ASSERT_EQ(run("dns --threads 1 -q --out " + b.string() + " --stop-at-step 100"), 3);
+  ASSERT_EQ(run_partflow("dns --threads 1 -q --out " + a.string()), 0);
+  ASSERT_EQ(run_partflow("dns --threads 1 -q --out " + b.string() + " --stop-at-step 100"), 3);
   EXPECT_FALSE(fs::exists(b / "summary.json"));
-  EXPECT_EQ(run("dns --threads 1 -q --resume " + b.string() + " --out x"), 0);  // --out is ignored with --resume
+  EXPECT_EQ(run_partflow("dns --threads 1 -q --resume " + b.string() + " --out x"),
+            0);  // --out is ignored with --resume
   const auto sa = nlohmann::json::parse(std::ifstream(a / "summary.json"));
   const auto sb = nlohmann::json::parse(std::ifstream(b / "summary.json"));
   EXPECT_EQ(sa["steps"], sb["steps"]);
   for (const char* k : {"drag", "k_f", "dissipation", "pi_drag"}) EXPECT_EQ(sa[k]["mean"], sb[k]["mean"]) << k;
-  EXPECT_EQ(run("dns --threads 1 -q --resume " + b.string()), 2);  // already complete
+  EXPECT_EQ(run_partflow("dns --threads 1 -q --resume " + b.string()), 2);  // already complete
   fs::remove_all(a);
   fs::remove_all(b);
 }
