@@ -1,32 +1,53 @@
 #!/usr/bin/env bash
-# Build the config-loader fuzz target with clang's libFuzzer (+ASan/UBSan,
-# every sanitizer report fatal) and run it for a fixed time on a copy of the
-# corpus in fuzz/corpus. Inputs are TOML files, optionally followed by a line
-# "#--set" and --set overrides, one per line (fuzz/config_fuzzer.cpp).
-# Stops at the first finding with a non-zero exit and the whole log; the
-# reproducer is written to build-fuzz/ (rerun: build-fuzz/config_fuzzer FILE).
-# usage: scripts/fuzz.sh [seconds]   (default 20)
+# Build the libFuzzer targets (fuzz/CMakeLists.txt; clang, ASan + UBSan,
+# every sanitizer report fatal) and run each for its share of a fixed total
+# time on a copy of its corpus fuzz/corpus/TARGET/ (docs/testing.md):
+#   config        TOML configuration + --set overrides (fuzz/config_fuzzer.cpp)    40%
+#   particle_csv  the CSV reader of run.initial_file                                20%
+#   snapshot      the HDF5 snapshot reader of run.initial_file                      20%
+#   checkpoint    the checkpoint reader of --resume (edits of a valid checkpoint)   20%
+# Stops at the first finding (a crash, a sanitizer report, a hang past 5 s, an
+# uncaught exception) with a non-zero exit and the whole log of that target;
+# the reproducer is written to build-fuzz/TARGET-crash-* (rerun:
+# build-fuzz/fuzz/TARGET_fuzzer FILE). Otherwise prints each target's final
+# statistics.
+# usage: scripts/fuzz.sh [seconds] [target ...]   (default 20 s, every target)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-20}"
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(config particle_csv snapshot checkpoint)
+declare -A share=([config]=40 [particle_csv]=20 [snapshot]=20 [checkpoint]=20)
+total_share=0
+for t in "${targets[@]}"; do
+  [ -n "${share[$t]:-}" ] || { echo "fuzz: unknown target $t (config particle_csv snapshot checkpoint)" >&2; exit 2; }
+  total_share=$((total_share + share[$t]))
+done
 CXX=$(command -v clang++-14 || command -v clang++)
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_C_COMPILER="${CXX/++/}" \
   -DPARTFLOW_TESTS=OFF -DPARTFLOW_FUZZ=ON > /dev/null
-cmake --build build-fuzz --target config_fuzzer -j "$(nproc)"
+cmake --build build-fuzz --target "${targets[@]/%/_fuzzer}" -j "$(nproc)"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp fuzz/corpus/* "$work"/
-# The libFuzzer log goes to build-fuzz/fuzz.log; on a finding all of it is printed (the report
-# ends it) and the script fails; otherwise only the final statistics.
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:${UBSAN_OPTIONS:-}"
 export ASAN_OPTIONS="halt_on_error=1:${ASAN_OPTIONS:-}"
-log=build-fuzz/fuzz.log
-if ! ./build-fuzz/config_fuzzer -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
-  -artifact_prefix=build-fuzz/ "$work" > "$log" 2>&1; then
-  cat "$log"
-  echo "fuzz: config_fuzzer found a bug (report above; reproducer build-fuzz/crash-* or leak-*, rerun it with" \
-    "build-fuzz/config_fuzzer FILE)" >&2
-  exit 1
-fi
-grep -E '^(Done|stat::)' "$log"
-echo "fuzz: config_fuzzer ran ${seconds}s without a finding"
+# The targets write their temporary files here (removed with it).
+export TMPDIR="$work"
+for t in "${targets[@]}"; do
+  s=$((seconds * share[$t] / total_share))
+  [ "$s" -ge 1 ] || s=1
+  mkdir -p "$work/corpus-$t"
+  cp fuzz/corpus/"$t"/* "$work/corpus-$t"/
+  log=build-fuzz/fuzz-$t.log
+  # The libFuzzer log goes to the file; on a finding all of it is printed (the report ends it).
+  if ! ./build-fuzz/fuzz/"${t}"_fuzzer -max_total_time="$s" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix=build-fuzz/"$t"- "$work/corpus-$t" > "$log" 2>&1; then
+    cat "$log"
+    echo "fuzz: ${t}_fuzzer found a bug (report above; reproducer build-fuzz/$t-crash-*, -leak-* or -timeout-*," \
+      "rerun it with build-fuzz/fuzz/${t}_fuzzer FILE)" >&2
+    exit 1
+  fi
+  grep -E '^(Done|stat::number_of_executed_units|stat::new_units_added)' "$log" | sed "s/^/  $t: /"
+  echo "fuzz: ${t}_fuzzer ran ${s}s without a finding"
+done

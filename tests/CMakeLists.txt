@@ -4,21 +4,22 @@ include(GoogleTest)
 # Unit tests mirror the source tree; validation tests (against the papers)
 # live in tests/validation and are named after the paper.
 file(GLOB_RECURSE PARTFLOW_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-add_executable(partflow_unit_tests ${PARTFLOW_UNIT_TESTS})
+# unit/temp_root.cpp: each test process in its own temporary directory, removed at its end (docs/testing.md).
+add_executable(partflow_unit_tests ${PARTFLOW_UNIT_TESTS} unit/temp_root.cpp)
 target_link_libraries(partflow_unit_tests PRIVATE partflow_core partflow_sweep GTest::gtest_main)
 target_compile_definitions(partflow_unit_tests PRIVATE PARTFLOW_BINARY="$<TARGET_FILE:partflow>"
                            PARTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(partflow_unit_tests PRIVATE PARTFLOW_TEST_HAVE_MPI=$<BOOL:${PARTFLOW_MPI}>)
-gtest_discover_tests(partflow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+gtest_discover_tests(partflow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 300)
 
 file(GLOB PARTFLOW_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*_test.cpp)
 if(PARTFLOW_VALIDATION_TESTS)
-  add_executable(partflow_validation_tests ${PARTFLOW_VALIDATION_TESTS})
+  add_executable(partflow_validation_tests ${PARTFLOW_VALIDATION_TESTS} unit/temp_root.cpp)
   target_link_libraries(partflow_validation_tests PRIVATE partflow_core partflow_sweep GTest::gtest_main)
   target_compile_definitions(partflow_validation_tests PRIVATE PARTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              PARTFLOW_BINARY="$<TARGET_FILE:partflow>")
   add_dependencies(partflow_validation_tests partflow)  # error_bars_test runs the binary
-  gtest_discover_tests(partflow_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
+  gtest_discover_tests(partflow_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation TIMEOUT 600)
 endif()
 add_subdirectory(python)
 
@@ -30,9 +31,28 @@ set_tests_properties(layers.includes_point_down PROPERTIES LABELS unit TIMEOUT 6
 
 # PR-DNS tests (tests/unit/dns), their own executable so they build without the DEM engine.
 file(GLOB PARTFLOW_DNS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/dns/*_dnstest.cpp)
-add_executable(partflow_dns_tests ${PARTFLOW_DNS_TESTS})
+add_executable(partflow_dns_tests ${PARTFLOW_DNS_TESTS} unit/temp_root.cpp)
 target_link_libraries(partflow_dns_tests PRIVATE partflow_dns GTest::gtest_main)
 target_compile_definitions(partflow_dns_tests PRIVATE PARTFLOW_BINARY="$<TARGET_FILE:partflow>"
                            PARTFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One thread: the cases are small, and spinning OpenMP threads on a busy CI box cost more than they give.
-gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dns ENVIRONMENT OMP_NUM_THREADS=1)
+gtest_discover_tests(partflow_dns_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dns TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# Regression tier (docs/testing.md): short 2D/3D runs compared field by field with the summaries stored in
+# tests/regression/stored/ (relative tolerance 1e-5; regenerate with the reason: tests/regression/regression.py).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/regression/cases.toml _partflow_regression_lines REGEX "^name = ")
+foreach(_line IN LISTS _partflow_regression_lines)
+  string(REGEX REPLACE "^name = \"([^\"]+)\".*" "\\1" _case "${_line}")
+  add_test(NAME regression.${_case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/regression/regression.py
+                                            check $<TARGET_FILE:partflow> ${_case})
+  set_tests_properties(regression.${_case} PROPERTIES LABELS regression TIMEOUT 120)
+endforeach()
+
+# Every command a user is shown runs (docs/testing.md): README's shell blocks, the examples of every --help,
+# every examples/**/*.toml, parsed out of those texts, shortened, in a temporary directory.
+foreach(_group readme help examples)
+  add_test(NAME commands.${_group}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/commands/commands_test.py $<TARGET_FILE:partflow>
+                   ${PROJECT_SOURCE_DIR} ${_group} $<BOOL:${PARTFLOW_MPI}>)
+  set_tests_properties(commands.${_group} PROPERTIES LABELS commands TIMEOUT 300)
+endforeach()

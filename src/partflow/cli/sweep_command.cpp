@@ -19,8 +19,8 @@ SweepCommand add_sweep_command(CLI::App& app) {
       "Each point is a normal run directory DIR/points/NAME; DIR/sweep.csv and DIR/sweep.h5 hold one row per\n"
       "point (parameters, every averaged observable with its standard error, complete flag, wall time).\n"
       "Rerunning skips finished points and resumes stopped ones; SIGINT/SIGTERM checkpoint every running point.\n"
-      "  partflow sweep examples/sweeps/kstar_2d.toml --list\n"
-      "  partflow sweep examples/sweeps/kstar_2d.toml --out kstar --jobs 2\n"
+      "  partflow sweep examples/sweeps/campbell2002_regimes_small.toml --list\n"
+      "  partflow sweep examples/sweeps/campbell2002_regimes_small.toml --out kstar --jobs 2\n"
       "  mpirun -n 64 partflow sweep big.toml --out big          (rank 0 hands out points)\n"
       "  partflow sweep collect kstar                             (rebuild the table)\n"
       "Exit codes: 0 every point done, 1 some point failed, 2 bad input (nothing ran), 3 stopped (rerun to continue).");
