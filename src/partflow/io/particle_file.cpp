@@ -251,6 +251,21 @@ template <int Dim>
 ParticleData<Dim> to_particle_data(const ParticleFile<Dim>& f, double density, const LeesEdwardsBox<Dim>& box) {
   ParticleData<Dim> p;
   p.resize(f.size());
+  // LeesEdwardsBox::wrap moves a particle by one cell length at a time (it is made for particles that
+  // left the cell in the last step): a position far outside, such as y = 1e300, would never come back
+  // (found by fuzz/particle_csv_fuzzer). Files from other codes may hold unwrapped positions, a few
+  // cells out; more than max_cells lengths is no position in this cell.
+  constexpr double max_cells = 1000.0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (int a = 0; a < Dim; ++a) {
+      const double x = f.position[i][a], l = box.length(a);
+      if (!(std::abs(x) <= max_cells * l)) {
+        std::ostringstream m;
+        m << "run.initial_file: particle " << i << ": "
+          << "xyz"[a] << " = " << x << " is more than " << max_cells << " cell lengths (L = " << l << ") from the cell";
+        throw ConfigError(m.str());
+      }
+    }
   for (std::size_t i = 0; i < f.size(); ++i) {
     p.set_particle(i, f.diameter[i], density);
     p.position[i] = f.position[i];

@@ -5,6 +5,7 @@
 // diagnosis; threaded runs are reproducible.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "run_binary.hpp"
 
@@ -96,57 +98,105 @@ pid_t start(const std::string& args) {
   return pid;
 }
 
-TEST(Reliability, SigtermStopsCleanlyAndResumes) {
-  const auto dir = fresh("sigterm");
-  const pid_t pid = start("run -q --set run.strain=200 --set run.warmup_strain=2 --out " + dir.string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  kill(pid, SIGTERM);
+/// The identity of a file's current version (an atomic rename gives a new inode), or none.
+std::pair<ino_t, std::int64_t> version_of(const fs::path& p) {
+  struct stat st {};
+  if (stat(p.c_str(), &st) != 0) return {0, 0};
+  return {st.st_ino, static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
+}
+
+/// Waits (polling every 2 ms, at most `timeout`) until `file` has a version other than `before`.
+/// Returns false if the process `pid` exited first (its status in *status) or the time ran out.
+bool wait_for_new_version(const fs::path& file, std::pair<ino_t, std::int64_t> before, pid_t pid, int* status,
+                          std::chrono::seconds timeout = std::chrono::seconds(120)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto now = version_of(file);
+    if (now.first != 0 && now != before) return true;
+    if (waitpid(pid, status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+/// waitpid with a bound: SIGKILL and -1 if the process is still running after `timeout`.
+int wait_bounded(pid_t pid, std::chrono::seconds timeout = std::chrono::seconds(120)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
+  return -1;
+}
+
+TEST(Reliability, SigtermStopsCleanlyAndResumes) {
+  // SIGTERM once the run is in its step loop (its first checkpoint, written
+  // 0.05 s of wall time in, is there: the handlers are installed), never at
+  // a fixed time that a slow or fast machine would miss. The run is far too
+  // long to end first (2000 strain: tens of seconds).
+  const auto dir = fresh("sigterm");
+  const std::string args = "--set run.strain=2000 --set run.warmup_strain=2 --set output.checkpoint_interval=0.05";
+  const pid_t pid = start("run -q " + args + " --out " + dir.string());
+  int status = 0;
+  ASSERT_TRUE(wait_for_new_version(dir / "checkpoint.bin", {0, 0}, pid, &status)) << "no checkpoint written";
+  kill(pid, SIGTERM);
+  status = wait_bounded(pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "not stopped cleanly by SIGTERM (status " << status << ")";
   EXPECT_EQ(WEXITSTATUS(status), 3);
-  std::ifstream in(dir / "summary.json");
-  ASSERT_TRUE(in.good());
-  EXPECT_FALSE(nlohmann::json::parse(in)["complete"].get<bool>());
+  std::int64_t steps = 0;
+  {
+    std::ifstream in(dir / "summary.json");
+    ASSERT_TRUE(in.good());
+    const auto s = nlohmann::json::parse(in);
+    EXPECT_FALSE(s["complete"].get<bool>());
+    steps = s["steps"].get<std::int64_t>();
+  }
   EXPECT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  // It resumes from the step it stopped at (stopped again 1000 steps later).
+  std::string out;
+  ASSERT_EQ(run("run -q --resume " + dir.string() + " --stop-at-step " + std::to_string(steps + 1000), &out), 3) << out;
+  std::ifstream in(dir / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["steps"].get<std::int64_t>(), steps + 1000);
 }
 
 TEST(Reliability, SigkillAtRandomMomentsLosesNothing) {
-  // Checkpoints every 0.05 s of wall time, kills at random moments (during
-  // steps, checkpoint writes, output writes): after each kill every file
+  // Exactly `kills` SIGKILLs at random moments (during steps, checkpoint
+  // writes, output writes): each one after the run (or its resumption) has
+  // written a new checkpoint, plus a random 0-30 ms. Checkpoints come every
+  // 5 strain (not by wall time), so every attempt advances the run by at
+  // least 5 of its 200 strain, whatever the speed of the machine, and the
+  // run cannot finish before the last kill. After each kill every file
   // present must be complete, and resuming until done must reproduce the
   // uninterrupted run exactly.
-  const std::string args = small_2d + " --set run.strain=200 --set output.checkpoint_interval=0.05";
+  const std::string args = small_2d +
+                           " --set run.strain=200 --set output.checkpoint_strain=5"
+                           " --set output.checkpoint_interval=0";
   const auto reference = fresh("kill_reference"), dir = fresh("kill");
   ASSERT_EQ(run("run -q " + args + " --out " + reference.string()), 0);
   std::mt19937 rng(17);
-  std::uniform_int_distribution<int> delay_ms(30, 400);
-  bool first = true;
-  int kills = 0;
-  for (int attempt = 0; attempt < 40; ++attempt) {
-    const std::string cmd = first || !fs::exists(dir / "checkpoint.bin")
-                                ? "run -q " + args + " --force --out " + dir.string()
-                                : "run -q --resume " + dir.string();
-    const pid_t pid = start(cmd);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
-    const bool killed = kill(pid, SIGKILL) == 0;
+  std::uniform_int_distribution<int> jitter_ms(0, 30);
+  constexpr int kills = 6;
+  for (int k = 0; k < kills; ++k) {
+    const auto before = version_of(dir / "checkpoint.bin");
+    const pid_t pid = start(k == 0 ? "run -q " + args + " --out " + dir.string() : "run -q --resume " + dir.string());
     int status = 0;
-    waitpid(pid, &status, 0);
-    first = false;
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;  // it finished before the kill
-    ASSERT_TRUE(killed);
-    ++kills;
+    ASSERT_TRUE(wait_for_new_version(dir / "checkpoint.bin", before, pid, &status))
+        << "kill " << k << ": no new checkpoint (exit status " << status << ")";
+    std::this_thread::sleep_for(std::chrono::milliseconds(jitter_ms(rng)));
+    ASSERT_EQ(kill(pid, SIGKILL), 0);
+    status = wait_bounded(pid);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "kill " << k << ": the run ended before the kill (status " << status << ")";
     // Whatever exists is whole: a checkpoint that resumes, a summary that parses.
     if (fs::exists(dir / "summary.json")) {
       std::ifstream in(dir / "summary.json");
       EXPECT_FALSE(nlohmann::json::parse(in, nullptr, false).is_discarded());
     }
   }
-  EXPECT_GE(kills, 3);
   std::string out;
-  if (!fs::exists(dir / "summary.json") || !summary_without_timing(dir).value("complete", false)) {
-    ASSERT_EQ(run("run -q --resume " + dir.string(), &out), 0) << out;
-  }
+  ASSERT_EQ(run("run -q --resume " + dir.string(), &out), 0) << out;
   EXPECT_EQ(bytes(reference / "checkpoint.bin"), bytes(dir / "checkpoint.bin"));
   EXPECT_EQ(summary_without_timing(reference), summary_without_timing(dir));
 }

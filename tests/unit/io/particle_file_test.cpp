@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "partflow/box/lees_edwards_box.hpp"
 #include "partflow/io/config.hpp"
 
 namespace partflow {
@@ -73,6 +74,24 @@ TEST(IoParticleFile, MissingFileIsAConfigErrorNamingIt) {
   } catch (const ConfigError& e) {
     expect_contains(e.what(), {"/nonexistent/start.csv", "cannot open"});
   }
+}
+
+TEST(IoParticleFile, PositionFarOutsideTheCellIsRefusedNotWrappedForever) {
+  // Found by fuzz/particle_csv_fuzzer: wrapping y = 1e300 one cell length at a time never ended.
+  const auto f = parse<2>("x,y,vx,vy,wz,diameter\n1.0,1e300,0,0,0,1.0\n3.0,1.0,0,0,0,1.0\n");
+  const LeesEdwardsBox<2> box(Vec<2>{10.0, 10.0}, 1.0);
+  std::string message;
+  try {
+    to_particle_data<2>(f, 1.0, box);
+  } catch (const ConfigError& e) {
+    message = e.what();
+  }
+  expect_contains(message, {"run.initial_file", "particle 0", "y = 1e+300", "1000 cell lengths"});
+  // A few cells out (unwrapped positions of another code) is wrapped into the cell.
+  const auto g = parse<2>("x,y,vx,vy,wz,diameter\n1.0,-35.0,0,0,0,1.0\n3.0,1.0,0,0,0,1.0\n");
+  const ParticleData<2> p = to_particle_data<2>(g, 1.0, box);
+  EXPECT_GE(p.position[0][1], 0.0);
+  EXPECT_LT(p.position[0][1], 10.0);
 }
 
 }  // namespace
