@@ -47,6 +47,7 @@ const std::string& valid_checkpoint() {
   static const std::string bytes = [] {
     const fs::path dir = work_dir("valid");
     fs::remove_all(dir);
+    fs::create_directories(dir);
     partflow::RunControl stop;
     stop.stop_at_step = 200;
     partflow::run_case(config(), dir.string(), {}, stop);
@@ -74,7 +75,8 @@ std::string damaged(FuzzedDataProvider& in) {
         std::uint64_t v = 0;
         std::memcpy(&v, b.data() + std::min(at, b.size() - std::min<std::size_t>(8, b.size())),
                     std::min<std::size_t>(8, b.size()));
-        const std::uint64_t choices[] = {0, 1, v - 1, v + 1, v / 2, v * 2, ~0ULL, 1ULL << 62, in.ConsumeIntegral<std::uint64_t>()};
+        const std::uint64_t choices[] = {
+            0, 1, v - 1, v + 1, v / 2, v * 2, ~0ULL, 1ULL << 62, in.ConsumeIntegral<std::uint64_t>()};
         const std::uint64_t put = choices[in.ConsumeIntegralInRange<std::size_t>(0, std::size(choices) - 1)];
         if (at + 8 <= b.size()) std::memcpy(b.data() + at, &put, 8);
         break;

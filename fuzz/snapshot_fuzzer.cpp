@@ -115,23 +115,28 @@ void read_as(const std::string& path) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
-  static const fs::path path = fs::temp_directory_path() / ("partflow_snapshot_fuzz_" + std::to_string(getpid()) + ".h5");
+  static const fs::path path =
+      fs::temp_directory_path() / ("partflow_snapshot_fuzz_" + std::to_string(getpid()) + ".h5");
   FuzzedDataProvider in(data, size);
   const std::size_t n = in.ConsumeIntegralInRange<std::size_t>(0, 6);
   const int dim = in.ConsumeIntegralInRange<int>(2, 3);
-  partflow::hdf5::write_file(path, partflow::Durability::replace, [&](const partflow::hdf5::Group& root) {
-    const auto g = root.create_group(in.ConsumeBool() ? "snapshot" : "snapshots_");
-    attribute(in, g, "dimension", 1, dim);
-    attribute(in, g, "box", static_cast<std::size_t>(dim), 10.0);
-    attribute(in, g, "time", 1, 1.0);
-    attribute(in, g, "strain", 1, 1.0);
-    attribute(in, g, "step", 1, 100.0);
-    attribute(in, g, "lees_edwards_offset", 1, 1.0);
-    dataset(in, g, "diameter", n, false, 1.0);
-    dataset(in, g, "position", n, true, 5.0);
-    dataset(in, g, "velocity", n, true, 1.0);
-    dataset(in, g, "angular_velocity", n, true, 1.0);
-  });
+  try {
+    partflow::hdf5::write_file(path, partflow::Durability::replace, [&](const partflow::hdf5::Group& root) {
+      const auto g = root.create_group(in.ConsumeBool() ? "snapshot" : "snapshots_");
+      attribute(in, g, "dimension", 1, dim);
+      attribute(in, g, "box", static_cast<std::size_t>(dim), 10.0);
+      attribute(in, g, "time", 1, 1.0);
+      attribute(in, g, "strain", 1, 1.0);
+      attribute(in, g, "step", 1, 100.0);
+      attribute(in, g, "lees_edwards_offset", 1, 1.0);
+      dataset(in, g, "diameter", n, false, 1.0);
+      dataset(in, g, "position", n, true, 5.0);
+      dataset(in, g, "velocity", n, true, 1.0);
+      dataset(in, g, "angular_velocity", n, true, 1.0);
+    });
+  } catch (const partflow::hdf5::Error&) {
+    return 0;  // io/hdf5 cannot write it (an empty attribute): not an input of the reader
+  }
   read_as<2>(path.string());
   read_as<3>(path.string());
   return 0;

@@ -2,10 +2,14 @@
 # Build the libFuzzer targets (fuzz/CMakeLists.txt; clang, ASan + UBSan,
 # every sanitizer report fatal) and run each for its share of a fixed total
 # time on a copy of its corpus fuzz/corpus/TARGET/ (docs/testing.md):
-#   config        TOML configuration + --set overrides (fuzz/config_fuzzer.cpp)    40%
-#   particle_csv  the CSV reader of run.initial_file                                20%
-#   snapshot      the HDF5 snapshot reader of run.initial_file                      20%
-#   checkpoint    the checkpoint reader of --resume (edits of a valid checkpoint)   20%
+#   config        TOML configuration + --set overrides (fuzz/config_fuzzer.cpp)    share 2
+#   particle_csv  the CSV reader of run.initial_file                                share 1
+#   snapshot      the HDF5 snapshot reader of run.initial_file                      share 1
+#   checkpoint    the checkpoint reader of --resume (edits of a valid checkpoint)   share 1
+# Without targets: config, particle_csv and snapshot (CI: `scripts/fuzz.sh 30`).
+# The checkpoint target runs when named (`scripts/fuzz.sh 60 checkpoint`): it
+# compiles the whole engine with clang and the sanitizers (about 140 s of CPU),
+# more than CI's fuzz step may cost.
 # Stops at the first finding (a crash, a sanitizer report, a hang past 5 s, an
 # uncaught exception) with a non-zero exit and the whole log of that target;
 # the reproducer is written to build-fuzz/TARGET-crash-* (rerun:
@@ -17,8 +21,8 @@ cd "$(dirname "$0")/.."
 seconds="${1:-20}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(config particle_csv snapshot checkpoint)
-declare -A share=([config]=40 [particle_csv]=20 [snapshot]=20 [checkpoint]=20)
+[ ${#targets[@]} -gt 0 ] || targets=(config particle_csv snapshot)
+declare -A share=([config]=2 [particle_csv]=1 [snapshot]=1 [checkpoint]=1)
 total_share=0
 for t in "${targets[@]}"; do
   [ -n "${share[$t]:-}" ] || { echo "fuzz: unknown target $t (config particle_csv snapshot checkpoint)" >&2; exit 2; }

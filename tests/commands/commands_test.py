@@ -265,8 +265,7 @@ def prepare(command, work, mpi, env=None):
         i = words.index("-n") if "-n" in words else None
         if i is not None:
             words[i + 1] = "2"
-        extra = ["--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-        words = [words[0]] + extra + words[1:]
+        words = [words[0], "--oversubscribe"] + words[1:]
         tool = words.index("partflow") if "partflow" in words else None
         if tool is None:
             return None, "not a partflow command"
@@ -315,7 +314,9 @@ def shorten_command(words):
 def run_group(name, commands, work, mpi):
     failures, ran, skipped = [], 0, []
     env = dict(os.environ, PATH=os.path.join(work, "build") + os.pathsep + os.environ.get("PATH", ""),
-               OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive")
+               OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive",
+               # mpirun examples: Open MPI refuses root (CI containers) unless told
+               OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     for command in commands:
         argv, reason = prepare(command, work, mpi, env)
         if argv is None:

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "partflow/run/prepare.hpp"
@@ -52,7 +53,8 @@ double reference_ratio(double restitution, int confining) {
     const double delta = 2.0 * xx, ddelta = 2.0 * vv;
     return delta > 0 ? -(stiffness * delta + cn * ddelta) / m : 0.0;
   };
-  while (v > 0.0) {
+  for (long guard = 0; v > 0.0; ++guard) {
+    if (guard > 100000000) throw std::runtime_error("reference collision did not end in 1e8 RK4 steps");
     const double k1x = v, k1v = accel(x, v);
     const double k2x = v + 0.5 * h * k1v, k2v = accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
     const double k3x = v + 0.5 * h * k2v, k3v = accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
@@ -84,7 +86,8 @@ double reference_ratio(double restitution, int confining) {
     }
   };
   std::vector<double> f(n), p2(n), u2(n), k1p(n), k1u(n), k2p(n), k2u(n), k3p(n), k3u(n), k4p(n), k4u(n);
-  while (pos[b] - pos[a] < 1.0) {
+  for (long guard = 0; pos[b] - pos[a] < 1.0; ++guard) {
+    if (guard > 100000000) throw std::runtime_error("reference chain collision did not end in 1e8 RK4 steps");
     forces(pos, vel, f);
     for (int i = 0; i < n; ++i) k1p[i] = vel[i], k1u[i] = f[i] / m;
     for (int i = 0; i < n; ++i) p2[i] = pos[i] + 0.5 * h * k1p[i], u2[i] = vel[i] + 0.5 * h * k1u[i];
@@ -123,7 +126,8 @@ double engine_ratio(double restitution, int confining, double dt_fraction) {
   Simulation<3>& binary = binary_run.simulation;
   std::int64_t steps = 0;
   auto touching = [](const ParticleData<3>& p, int a, int b) { return p.position[b][0] - p.position[a][0] < 1.0; };
-  while (binary.particles().velocity[0][0] - binary.particles().velocity[1][0] > 0.0) {
+  for (long guard = 0; binary.particles().velocity[0][0] - binary.particles().velocity[1][0] > 0.0; ++guard) {
+    if (guard > 10000000) throw std::runtime_error("binary approach did not end in 1e7 steps");
     binary.step();
     if (touching(binary.particles(), 0, 1)) ++steps;
   }
@@ -141,7 +145,8 @@ double engine_ratio(double restitution, int confining, double dt_fraction) {
   for (int i = b + 1; i < n; ++i) line.position[i] = line.position[i - 1] + Vec<3>{{1.0, 0.0, 0.0}};
   PreparedRun<3> chain_run = prepare<3>(c, line, box);
   Simulation<3>& chain = chain_run.simulation;
-  while (touching(chain.particles(), a, b)) {
+  for (long guard = 0; touching(chain.particles(), a, b); ++guard) {
+    if (guard > 10000000) throw std::runtime_error("chain collision did not end in 1e7 steps");
     chain.step();
     if (touching(chain.particles(), a, b)) ++steps;
   }

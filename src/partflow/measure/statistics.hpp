@@ -199,7 +199,9 @@ inline MeanEstimate block_average(const std::vector<double>& x) {
     out.n_eff = static_cast<double>(n);
   }
   out.correlation_time = static_cast<double>(n) / out.n_eff;
-  out.blocks = static_cast<std::size_t>(std::floor(std::min(out.n_eff, static_cast<double>(n))));
+  // A series holding NaN (a damaged checkpoint; fuzz/checkpoint_fuzzer) has no sample count: 0, not a cast of NaN.
+  out.blocks =
+      std::isfinite(out.n_eff) ? static_cast<std::size_t>(std::floor(std::min(out.n_eff, static_cast<double>(n)))) : 0;
   out.too_short = !found || out.n_eff < min_effective_samples;
   return out;
 }

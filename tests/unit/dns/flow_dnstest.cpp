@@ -78,7 +78,10 @@ double solution_error(int n, int nz, const Exact& e, double nu, double t_end, do
   Solver solver(g, SphereAssembly{}, s);
   set_field(g, solver.velocity(), e, 0.0);
   const double step = dt > 0 ? dt : 0.25 * solver.stable_dt();
-  while (solver.time() < t_end - 1e-12) solver.step(std::min(step, t_end - solver.time()));
+  for (long n = 0; solver.time() < t_end - 1e-12; ++n) {  // bounded: a step that does not advance fails
+    if (n >= 10000000) throw std::runtime_error("time stepping did not reach the end in 1e7 steps");
+    solver.step(std::min(step, t_end - solver.time()));
+  }
   return max_error(g, solver.velocity(), e, t_end);
 }
 
@@ -128,7 +131,10 @@ TEST(DnsTaylorGreen, TimeOrderOfRk3WithProjection) {
     s.cfl = 1.5;
     Solver solver(g, SphereAssembly{}, s);
     set_field(g, solver.velocity(), e, 0.0);
-    while (solver.time() < 2.0 - 1e-12) solver.step(std::min(dt, 2.0 - solver.time()));
+    for (long n = 0; solver.time() < 2.0 - 1e-12; ++n) {  // bounded: a step that does not advance fails
+      if (n >= 10000000) throw std::runtime_error("time stepping did not reach the end in 1e7 steps");
+      solver.step(std::min(dt, 2.0 - solver.time()));
+    }
     return solver.velocity();
   };
   const Velocity ref = run(0.2 / 16);
@@ -208,7 +214,10 @@ TEST(DnsSphere, SpuriousFlowFromAnInitialDisturbanceDecaysToRest) {
   for (auto& c : solver.velocity().c)
     for (auto& x : c) x = u(rng);
   const double e0 = kinetic_energy(g, solver.velocity());
-  while (solver.time() < 1.0) solver.step(solver.stable_dt());
+  for (long n = 0; solver.time() < 1.0; ++n) {  // bounded: a step that does not advance fails
+    if (n >= 10000000) throw std::runtime_error("time stepping did not reach the end in 1e7 steps");
+    solver.step(solver.stable_dt());
+  }
   EXPECT_LT(kinetic_energy(g, solver.velocity()) / e0, 1e-12);
 }
 
@@ -229,7 +238,10 @@ TEST(DnsController, ForcesOnSeveralSpheresBalanceTheMeanGradient) {
   st.convection = false;
   st.target_mean = {0.01, 0.0, 0.0};
   Solver solver(g, random_sequential_addition(3, 1.0, L, 3, 0.1), st);
-  while (solver.time() < 0.6) solver.step(solver.stable_dt());
+  for (long n = 0; solver.time() < 0.6; ++n) {  // bounded: a step that does not advance fails
+    if (n >= 10000000) throw std::runtime_error("time stepping did not reach the end in 1e7 steps");
+    solver.step(solver.stable_dt());
+  }
   double fx = 0.0;
   for (const auto& f : solver.particle_forces()) fx += f[0];
   EXPECT_NEAR(fx / (st.rho * solver.mean_gradient()[0] * L * L * L), 1.0, 1e-5);

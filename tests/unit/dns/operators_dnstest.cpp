@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "partflow/dns/operators.hpp"
 #include "partflow/dns/solver.hpp"
@@ -106,7 +107,10 @@ double inviscid_energy_drift(double dt_scale) {
   const double e0 = kinetic_energy(g, u);
   const double dt = dt_scale * solver.stable_dt();
   const double t_end = 20 * 0.25 * solver.stable_dt();
-  while (solver.time() < t_end - 1e-12) solver.step(std::min(dt, t_end - solver.time()));
+  for (long n = 0; solver.time() < t_end - 1e-12; ++n) {  // bounded: a step that does not advance fails
+    if (n >= 10000000) throw std::runtime_error("time stepping did not reach the end in 1e7 steps");
+    solver.step(std::min(dt, t_end - solver.time()));
+  }
   return std::abs(kinetic_energy(g, u) - e0) / e0;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "../test_support.hpp"
 
@@ -47,7 +48,8 @@ double energy_drift(double dt_fraction, std::int64_t collisions_wanted, std::int
   double sum = 0.0;
   int samples = 0;
   std::int64_t ended = 0;
-  while (ended < collisions_wanted) {
+  for (int blocks = 0; ended < collisions_wanted; ++blocks) {
+    if (blocks > 200000) throw std::runtime_error("fewer collisions than wanted after 1e7 steps");  // a bound
     for (int s = 0; s < 50; ++s) sim.step();
     ended += sim.take_events().ended;
     sum += std::abs(sim.mechanical_energy() - e0) / e0;
