@@ -186,9 +186,13 @@ def strip_comment(line):
 def readme_commands(source):
     text = open(os.path.join(source, "README.md")).read()
     commands = []
-    for block in re.findall(r"```(?:sh|bash|console)\n(.*?)```", text, re.S):
+    for kind, block in re.findall(r"```(sh|bash|console)\n(.*?)```", text, re.S):
         for line in block.splitlines():
-            line = strip_comment(line.lstrip("$ "))
+            if kind == "console":  # a session: commands after "$ ", the rest is their output
+                if not line.startswith("$ "):
+                    continue
+                line = line[2:]
+            line = strip_comment(line)
             if line:
                 commands += [part.strip() for part in line.split("&&")]
     return commands

@@ -70,7 +70,9 @@ class ByteReader {
     const auto n = value<std::uint64_t>();
     if (n > (bytes_.size() - pos_) / std::max<std::size_t>(1, sizeof(T))) fail("array length");
     std::vector<T> v(n);
-    std::memcpy(v.data(), bytes_.data() + pos_, n * sizeof(T));
+    // An empty vector's data() may be null, and memcpy from or to null is undefined even for 0 bytes
+    // (UBSan nonnull-attribute; found by fuzz/checkpoint_fuzzer).
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
     return v;
   }
