@@ -43,6 +43,7 @@ add_library(partflow_core
   src/partflow/io/lammps_dump.cpp
   src/partflow/io/particle_file.cpp
   src/partflow/sim/simulation.cpp
+  src/partflow/sim/simd_force_pass.cpp
   src/partflow/run/initial_state.cpp
   src/partflow/run/plan.cpp
   src/partflow/run/prepare.cpp
@@ -58,6 +59,12 @@ target_compile_definitions(partflow_core PUBLIC TOML_HEADER_ONLY=1)
 if(PARTFLOW_NATIVE)
   target_compile_options(partflow_core PUBLIC -march=native)
 endif()
+# Google Highway (libhwy-dev): the SIMD force pass, compiled for several
+# instruction sets and dispatched at run time (sim/simd_force_pass.cpp).
+# No FMA contraction there, so that it forms the scalar kernel's roundings.
+find_package(hwy CONFIG REQUIRED)
+target_link_libraries(partflow_core PUBLIC hwy::hwy)
+set_source_files_properties(src/partflow/sim/simd_force_pass.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 add_executable(partflow src/partflow/cli/main.cpp)
 target_include_directories(partflow PRIVATE ${CLI11_INCLUDE})

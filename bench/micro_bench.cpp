@@ -5,6 +5,7 @@
 //                          (items = contacts)
 //   BM_NeighborBuild<Dim>  NeighborList::build on that state (items = particles)
 //   BM_Step<Dim, Law>      one full Simulation::step (items = particle-steps)
+//   BM_StepKernel<Dim, Law> the same with the scalar (/0) or the SIMD (/1) force pass
 // States: 3D nu = 0.6, k* = 1e4 (Campbell 2002, examples/campbell2002_nu060.toml)
 // and 2D C = 0.8, B = 0.01 (Babic 1990 defaults), mu = 0.5, K_s = K_n, grown
 // (3D: random-grow) and then sheared for a few strain units before any timing.
@@ -143,10 +144,8 @@ void BM_NeighborBuild(benchmark::State& state) {
   state.counters["pairs"] = static_cast<double>(nl.pairs());
 }
 
-template <int Dim, Model M>
-void BM_Step(benchmark::State& state) {
-  const auto& base = steady_state<Dim>(M, static_cast<int>(state.range(0))).simulation;
-  Simulation<Dim> sim = base;  // copy: every benchmark starts from the same steady state
+template <int Dim>
+void time_steps(benchmark::State& state, Simulation<Dim>& sim) {
   const int builds0 = sim.neighbors().builds;
   for (auto _ : state) sim.step();
   const auto n = static_cast<std::int64_t>(sim.particles().size());
@@ -157,6 +156,26 @@ void BM_Step(benchmark::State& state) {
       static_cast<double>(state.iterations()) / std::max(1, sim.neighbors().builds - builds0);
   state.counters["contact_steps_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * static_cast<double>(touching(sim)), benchmark::Counter::kIsRate);
+}
+
+template <int Dim, Model M>
+void BM_Step(benchmark::State& state) {
+  const auto& base = steady_state<Dim>(M, static_cast<int>(state.range(0))).simulation;
+  Simulation<Dim> sim = base;  // copy: every benchmark starts from the same steady state
+  time_steps(state, sim);
+  state.SetLabel(sim.simd_force_pass() ? std::string("simd ") + simd_target_name() : "scalar");
+}
+
+/// BM_Step with the force pass chosen: range(1) = 0 the scalar reference
+/// (sim/pair_kernel.hpp), 1 the SIMD pass (sim/simd_force_pass.cpp) on the
+/// instruction set the dispatch picks. Same state, same process.
+template <int Dim, Model M>
+void BM_StepKernel(benchmark::State& state) {
+  const auto& base = steady_state<Dim>(M, static_cast<int>(state.range(0))).simulation;
+  Simulation<Dim> sim = base;
+  sim.set_force_kernel(state.range(1) == 0 ? ForceKernel::scalar : ForceKernel::simd);
+  time_steps(state, sim);
+  state.SetLabel(sim.simd_force_pass() ? std::string("simd ") + simd_target_name() : "scalar");
 }
 
 /// The steady state with its particles renumbered in spatial order (bins of one
@@ -217,6 +236,9 @@ BENCHMARK(BM_Step<3, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMic
 BENCHMARK(BM_Step<3, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<2, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<2, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepKernel<3, Model::linear>)->Args({8000, 0})->Args({8000, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepKernel<3, Model::hertz>)->Args({8000, 0})->Args({8000, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepKernel<2, Model::linear>)->Args({8000, 0})->Args({8000, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepSorted<3>)->Arg(8000)->Arg(27000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<3, Model::linear>)
     ->Name("BM_Step<3, Model::linear>/unsorted")

@@ -9,6 +9,7 @@ packages=(
   clang-14 clang-format-14 libomp-14-dev libclang-rt-14-dev
   python3 python3-numpy python3-h5py python3-matplotlib
   libopenmpi-dev openmpi-bin python3-scipy
+  libhwy-dev
 )
 missing=()
 for p in "${packages[@]}"; do

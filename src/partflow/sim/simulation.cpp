@@ -31,6 +31,7 @@ Simulation<Dim>::Simulation(ParticleData<Dim> particles, LeesEdwardsBox<Dim> box
   neighbors_.build(particles_, box_, time_);
   assert(neighbors_.invariants_hold(particles_.size()));
   cache_pair_coefficients();
+  resolve_force_kernel();
   // Initial forces, so that the first half kick uses F(t = 0).
   compute_forces(false);
 }
@@ -51,6 +52,23 @@ void Simulation<Dim>::cache_pair_coefficients() {
         }
       },
       law_);
+}
+
+template <int Dim>
+void Simulation<Dim>::resolve_force_kernel() {
+  // Once per run, outside the hot loop: the SIMD pass where it is asked
+  // for (automatic: only if the dispatch found a vector unit) and where it
+  // implements every option of the law; otherwise the scalar reference.
+  const ForceKernel k = settings_.force_kernel;
+  const bool wanted = k == ForceKernel::simd || (k == ForceKernel::automatic && simd_target_is_vector());
+  simd_law_.reset();
+  if (wanted) std::visit([&](const auto& law) { simd_law_ = simd_law(law); }, law_);
+}
+
+template <int Dim>
+void Simulation<Dim>::set_force_kernel(ForceKernel kernel) {
+  settings_.force_kernel = kernel;
+  resolve_force_kernel();
 }
 
 template <int Dim>
@@ -206,10 +224,19 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   if (tallies_.size() < threads) tallies_.resize(threads);
   if (batches_.size() < threads) batches_.resize(threads);
   for (auto& t : tallies_) t = ForceTally{};
+  // Sampling steps (rare) and laws the SIMD pass does not serve run the scalar kernel.
+  const bool simd = !Measure && simd_law_.has_value();
+  if (simd && simd_batches_.size() < threads) simd_batches_.resize(threads);
+  const auto pass = [&](std::size_t begin, std::size_t end, std::uint32_t owned_end, std::size_t t) {
+    if (simd)
+      simd_process_pairs<Dim>(arrays, *simd_law_, begin, end, owned_end, simd_batches_[t], tallies_[t]);
+    else
+      process_pairs<Measure>(arrays, law, begin, end, owned_end, batches_[t], tallies_[t]);
+  };
   if (threads == 1) {
     for (auto& f : p.force) f = Vec<Dim>{};
     for (auto& t : p.torque) t = Spin<Dim>{};
-    process_pairs<Measure>(arrays, law, 0, npairs, static_cast<std::uint32_t>(n), batches_[0], tallies_[0]);
+    pass(0, npairs, static_cast<std::uint32_t>(n), 0);
   } else {
     // Each thread owns a contiguous range of particles, chosen so that
     // their rows hold about equal numbers of pairs. It evaluates the pairs
@@ -241,8 +268,7 @@ void Simulation<Dim>::compute_forces(const Law& law) {
         p.force[i] = Vec<Dim>{};
         p.torque[i] = Spin<Dim>{};
       }
-      process_pairs<Measure>(arrays, law, row_start[lo], row_start[hi], static_cast<std::uint32_t>(hi), batches_[t],
-                             tallies_[t]);
+      pass(row_start[lo], row_start[hi], static_cast<std::uint32_t>(hi), t);
 #pragma omp barrier
       // Pairs from earlier threads' rows in which an owned particle is the partner.
       const std::uint32_t own_first_pair = row_start[lo];

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@
 #include "partflow/neighbor/neighbor_list.hpp"
 #include "partflow/particles/particle_data.hpp"
 #include "partflow/sim/pair_kernel.hpp"
+#include "partflow/sim/simd_force_pass.hpp"
 
 namespace partflow {
 
@@ -61,6 +63,7 @@ struct EngineSettings {
   std::int64_t solidlike_age_steps = 0;  // contacts older than this and not sliding are solidlike
   double skin = 0.0;                     // neighbor-list skin, absolute length
   std::int64_t sort_above = 4096;        // renumber particles in cell order when N >= this
+  ForceKernel force_kernel = ForceKernel::automatic;  // scalar or SIMD force pass (sim/simd_force_pass.hpp)
 };
 
 /// A set-up the engine cannot run (a cell too small for the interaction
@@ -93,6 +96,11 @@ class Simulation {
   ContactEvents take_events();
   /// Largest overlap relative to the pair diameter at the last force pass.
   double max_relative_overlap() const { return max_relative_overlap_; }
+  /// Whether steps that do not sample run the SIMD force pass (resolved
+  /// from EngineSettings::force_kernel, the law and the CPU once).
+  bool simd_force_pass() const { return simd_law_.has_value(); }
+  /// Choose the force pass again (tests and benchmarks compare the two).
+  void set_force_kernel(ForceKernel kernel);
 
   /// The most overlapping listed pair of the current state (ids and
   /// overlap / pair diameter); for checking a start read from a file.
@@ -134,16 +142,19 @@ class Simulation {
   std::int64_t step_ = 0;
   double max_relative_overlap_ = 0.0;
   std::int64_t solidlike_age_steps_ = 0;
-  std::vector<double> pair_damping_scale_;  // sqrt(m_eff k) per listed pair
-  std::vector<double> inverse_radius_;      // 1 / radius, refreshed with the radii
-  std::vector<ForceTally> tallies_;         // per thread
-  std::vector<ContactBatch<Dim>> batches_;  // per thread
+  std::vector<double> pair_damping_scale_;    // sqrt(m_eff k) per listed pair
+  std::vector<double> inverse_radius_;        // 1 / radius, refreshed with the radii
+  std::vector<ForceTally> tallies_;           // per thread
+  std::vector<ContactBatch<Dim>> batches_;    // per thread
+  std::optional<SimdLaw> simd_law_;           // set: the SIMD force pass runs
+  std::vector<SimdBatch<Dim>> simd_batches_;  // per thread
 
   void cache_pair_coefficients();
   void update_radii();
   void rebuild_if_needed();
   void sort_particles_if_large();
   void refresh_inverse_radii();
+  void resolve_force_kernel();
   /// Pair forces and the per-particle force and torque sums.
   template <class Law, bool Measure>
   void compute_forces(const Law& law);
