@@ -10,6 +10,10 @@
 
 #include <gtest/gtest.h>
 
+// The same target list as sim/simd_force_pass.cpp.
+#define HWY_DISABLED_TARGETS (HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128 | HWY_RVV)
+#include <hwy/targets.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -139,6 +143,23 @@ TEST(SimdForcePass, OneStepAgreesWithScalar2D) {
   one_step_agrees<2>({2, "linear", ""});
   one_step_agrees<2>({2, "hertz", ""});
   one_step_agrees<2>({2, "power", "friction_limit = \"total\"\ntangential_damping_ratio = 0.3\n"});
+}
+
+/// Every instruction set the build compiled and this CPU runs, the
+/// portable fallback included: the dispatch is mocked to each in turn.
+TEST(SimdForcePass, EveryCompiledTargetAgrees) {
+  int tested = 0;
+  for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    ASSERT_STREQ(simd_target_name(), hwy::TargetName(target));
+    std::printf("target %s\n", simd_target_name());
+    one_step_agrees<3>({3, "power", "friction_limit = \"total\"\n"});
+    one_step_agrees<2>({2, "hertz", ""});
+    ++tested;
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(tested, 2);
 }
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), 1e-300); }
