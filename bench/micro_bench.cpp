@@ -11,6 +11,7 @@
 // (3D: random-grow) and then sheared for a few strain units before any timing.
 // Each state is built once per process and cached; the benchmark copies it.
 #include <benchmark/benchmark.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -168,14 +169,26 @@ void BM_Step(benchmark::State& state) {
 
 /// BM_Step with the force pass chosen: range(1) = 0 the scalar reference
 /// (sim/pair_kernel.hpp), 1 the SIMD pass (sim/simd_force_pass.cpp) on the
-/// instruction set the dispatch picks. Same state, same process.
+/// instruction set the dispatch picks, 2 / 3 the SIMD pass restricted to
+/// AVX2 / SSE4 (what older CPUs would run; skipped where not supported).
+/// Same state, same process.
 template <int Dim, Model M>
 void BM_StepKernel(benchmark::State& state) {
   const auto& base = steady_state<Dim>(M, static_cast<int>(state.range(0))).simulation;
   Simulation<Dim> sim = base;
+  const std::int64_t restrict_to[] = {0, 0, HWY_AVX2, HWY_SSE4};
+  const std::int64_t target = restrict_to[state.range(1)];
+  if (target != 0) {
+    if ((hwy::SupportedTargets() & target) == 0) {
+      state.SkipWithError("instruction set not supported here");
+      return;
+    }
+    hwy::SetSupportedTargetsForTest(target);
+  }
   sim.set_force_kernel(state.range(1) == 0 ? ForceKernel::scalar : ForceKernel::simd);
   time_steps(state, sim);
   state.SetLabel(sim.simd_force_pass() ? std::string("simd ") + simd_target_name() : "scalar");
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 /// The steady state with its particles renumbered in spatial order (bins of one
@@ -236,7 +249,12 @@ BENCHMARK(BM_Step<3, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMic
 BENCHMARK(BM_Step<3, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<2, Model::linear>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step<2, Model::hertz>)->Arg(1000)->Arg(8000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_StepKernel<3, Model::linear>)->Args({8000, 0})->Args({8000, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepKernel<3, Model::linear>)
+    ->Args({8000, 0})
+    ->Args({8000, 1})
+    ->Args({8000, 2})
+    ->Args({8000, 3})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepKernel<3, Model::hertz>)->Args({8000, 0})->Args({8000, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepKernel<2, Model::linear>)->Args({8000, 0})->Args({8000, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepSorted<3>)->Arg(8000)->Arg(27000)->Unit(benchmark::kMicrosecond);

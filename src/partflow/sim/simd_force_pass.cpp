@@ -439,14 +439,12 @@ HWY_EXPORT(ForcePass3);
 HWY_EXPORT(TargetName);
 HWY_EXPORT(TargetIsVector);
 
-template <>
-void simd_process_pairs<2>(const PairKernelArrays<2>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
-                           std::uint32_t owned_end, SimdBatch<2>& b, ForceTally& tally) {
+void simd_process_pairs(const PairKernelArrays<2>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
+                        std::uint32_t owned_end, SimdBatch<2>& b, ForceTally& tally) {
   HWY_DYNAMIC_DISPATCH(ForcePass2)(a, law, begin, end, owned_end, b, tally);
 }
-template <>
-void simd_process_pairs<3>(const PairKernelArrays<3>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
-                           std::uint32_t owned_end, SimdBatch<3>& b, ForceTally& tally) {
+void simd_process_pairs(const PairKernelArrays<3>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
+                        std::uint32_t owned_end, SimdBatch<3>& b, ForceTally& tally) {
   HWY_DYNAMIC_DISPATCH(ForcePass3)(a, law, begin, end, owned_end, b, tally);
 }
 

@@ -79,9 +79,10 @@ struct SimdBatch {
 
 /// The pairs [begin, end) of `a` as process_pairs<false> computes them
 /// (same outputs, same order of the sums; see the file comment).
-template <int Dim>
-void simd_process_pairs(const PairKernelArrays<Dim>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
-                        std::uint32_t owned_end, SimdBatch<Dim>& b, ForceTally& tally);
+void simd_process_pairs(const PairKernelArrays<2>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
+                        std::uint32_t owned_end, SimdBatch<2>& b, ForceTally& tally);
+void simd_process_pairs(const PairKernelArrays<3>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
+                        std::uint32_t owned_end, SimdBatch<3>& b, ForceTally& tally);
 
 /// The instruction set the run-time dispatch picked on this CPU ("AVX3",
 /// "AVX2", "SSE4", "NEON", "EMU128", ...).

@@ -229,7 +229,7 @@ void Simulation<Dim>::compute_forces(const Law& law) {
   if (simd && simd_batches_.size() < threads) simd_batches_.resize(threads);
   const auto pass = [&](std::size_t begin, std::size_t end, std::uint32_t owned_end, std::size_t t) {
     if (simd)
-      simd_process_pairs<Dim>(arrays, *simd_law_, begin, end, owned_end, simd_batches_[t], tallies_[t]);
+      simd_process_pairs(arrays, *simd_law_, begin, end, owned_end, simd_batches_[t], tallies_[t]);
     else
       process_pairs<Measure>(arrays, law, begin, end, owned_end, batches_[t], tallies_[t]);
   };

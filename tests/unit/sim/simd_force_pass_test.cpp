@@ -254,7 +254,7 @@ TEST(SimdForcePass, SubRangeWithOwnedEnd) {
   ContactBatch<3> batch;
   process_pairs<false>(arrays(a), law, begin, end, hi, batch, a.tally);
   SimdBatch<3> simd_batch;
-  simd_process_pairs<3>(arrays(b), *simd_law(law), begin, end, hi, simd_batch, b.tally);
+  simd_process_pairs(arrays(b), *simd_law(law), begin, end, hi, simd_batch, b.tally);
   int partners_cut = 0;
   for (std::size_t k = begin; k < end; ++k) partners_cut += a.in_contact[k] && nl.partner[k] >= hi;
   EXPECT_GT(partners_cut, 0);
