@@ -426,6 +426,10 @@ void ForcePass3(const PairKernelArrays<3>& a, const SimdLaw& law, std::size_t be
 }
 const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
 bool TargetIsVector() { return HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR; }
+// Measured on this machine (docs/performance.md): the step 1.1-1.4x faster
+// with AVX-512; SSE4 about as fast as the scalar kernel, AVX2 2x slower
+// (hardware or software gathers alike; not understood yet).
+bool TargetIsPreferred() { return HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL; }
 
 }  // namespace HWY_NAMESPACE
 }  // namespace partflow
@@ -438,6 +442,7 @@ HWY_EXPORT(ForcePass2);
 HWY_EXPORT(ForcePass3);
 HWY_EXPORT(TargetName);
 HWY_EXPORT(TargetIsVector);
+HWY_EXPORT(TargetIsPreferred);
 
 void simd_process_pairs(const PairKernelArrays<2>& a, const SimdLaw& law, std::size_t begin, std::size_t end,
                         std::uint32_t owned_end, SimdBatch<2>& b, ForceTally& tally) {
@@ -450,6 +455,7 @@ void simd_process_pairs(const PairKernelArrays<3>& a, const SimdLaw& law, std::s
 
 const char* simd_target_name() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
 bool simd_target_is_vector() { return HWY_DYNAMIC_DISPATCH(TargetIsVector)(); }
+bool simd_target_is_preferred() { return HWY_DYNAMIC_DISPATCH(TargetIsPreferred)(); }
 
 const char* to_string(ForceKernel k) {
   switch (k) {

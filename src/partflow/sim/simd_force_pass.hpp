@@ -28,7 +28,7 @@ namespace partflow {
 
 /// Which force pass the engine runs (EngineSettings::force_kernel).
 enum class ForceKernel {
-  automatic,  // the SIMD pass where the CPU has a vector instruction set the build compiled, else scalar
+  automatic,  // the SIMD pass where it was measured faster (AVX-512), else scalar
   scalar,     // process_pairs (pair_kernel.hpp), the reference
   simd,       // the Highway pass even on the portable fallback target (for tests)
 };
@@ -88,7 +88,11 @@ void simd_process_pairs(const PairKernelArrays<3>& a, const SimdLaw& law, std::s
 /// "AVX2", "SSE4", "NEON", "EMU128", ...).
 const char* simd_target_name();
 /// False when the dispatch picked the portable emulation (no vector unit
-/// the build compiled for): ForceKernel::automatic then runs the scalar kernel.
+/// the build compiled for).
 bool simd_target_is_vector();
+/// Whether ForceKernel::automatic runs the SIMD pass on the picked
+/// instruction set: only where it was measured faster than the scalar
+/// kernel (AVX-512; docs/performance.md, "Second round").
+bool simd_target_is_preferred();
 
 }  // namespace partflow

@@ -57,10 +57,11 @@ void Simulation<Dim>::cache_pair_coefficients() {
 template <int Dim>
 void Simulation<Dim>::resolve_force_kernel() {
   // Once per run, outside the hot loop: the SIMD pass where it is asked
-  // for (automatic: only if the dispatch found a vector unit) and where it
-  // implements every option of the law; otherwise the scalar reference.
+  // for (automatic: only on the instruction sets where it was measured
+  // faster) and where it implements every option of the law; otherwise
+  // the scalar reference.
   const ForceKernel k = settings_.force_kernel;
-  const bool wanted = k == ForceKernel::simd || (k == ForceKernel::automatic && simd_target_is_vector());
+  const bool wanted = k == ForceKernel::simd || (k == ForceKernel::automatic && simd_target_is_preferred());
   simd_law_.reset();
   if (wanted) std::visit([&](const auto& law) { simd_law_ = simd_law(law); }, law_);
 }

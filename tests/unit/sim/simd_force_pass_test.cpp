@@ -286,9 +286,10 @@ TEST(SimdForcePass, UnknownLawOptionFallsBackToScalar) {
   law = std::get<ContactLaw<LinearSpring>>(run.simulation.law());
   law.spring_form = static_cast<NormalSpring>(17);
   EXPECT_FALSE(simd_law(law).has_value());
-  // automatic picks SIMD exactly where the dispatch found a vector unit.
+  // automatic picks SIMD exactly where it was measured faster (AVX-512).
   run.simulation.set_force_kernel(ForceKernel::automatic);
-  EXPECT_EQ(run.simulation.simd_force_pass(), simd_target_is_vector()) << simd_target_name();
+  EXPECT_EQ(run.simulation.simd_force_pass(), simd_target_is_preferred()) << simd_target_name();
+  EXPECT_TRUE(!simd_target_is_preferred() || simd_target_is_vector());
   std::printf("SIMD target picked on this machine: %s\n", simd_target_name());
 }
 
