@@ -479,7 +479,8 @@ namespace {
 // the scalar kernel, Simulation::resolve_force_kernel).
 template <class Normal>
 std::optional<SimdLaw> common_law(const ContactLaw<Normal>& law, NormalModel model) {
-  const auto& [normal, damping, tangential, spring_form, tensile_normal_force] = law;
+  const auto& [normal, damping, tangential, spring_form, tensile_normal_force, arm_shift] = law;
+  if (arm_shift != 0.0) return std::nullopt;  // torque_arm = "contact_point": the scalar kernel
   const auto& [zeta_n] = damping;
   const auto& [k_t, zeta_t, mu, limit] = tangential;
   SimdLaw s;
