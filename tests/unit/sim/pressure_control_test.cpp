@@ -143,9 +143,10 @@ TEST(PressureControl, NeighborListFollowsAShrinkingCell) {
         Vec<2> r = p.position[j] - p.position[i];
         double vx;
         sim.box().minimum_image(r, vx);
-        if (norm(r) < p.radius[i] + p.radius[j])
+        if (norm(r) < p.radius[i] + p.radius[j]) {
           ASSERT_NE(std::find(listed[i].begin(), listed[i].end(), j), listed[i].end())
               << "touching pair " << i << ", " << j << " missing from the list at step " << s;
+        }
       }
   }
   EXPECT_LT(sim.box().length(1), 0.9 * l0);  // the cell did shrink
