@@ -45,7 +45,9 @@ for t in "${targets[@]}"; do
   cp fuzz/corpus/"$t"/* "$work/corpus-$t"/
   log=build-fuzz/fuzz-$t.log
   # The libFuzzer log goes to the file; on a finding all of it is printed (the report ends it).
-  if ! ./build-fuzz/fuzz/"${t}"_fuzzer -max_total_time="$s" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+  # A fixed seed (FUZZ_SEED to change) so that a CI finding is reproducible from its log.
+  if ! ./build-fuzz/fuzz/"${t}"_fuzzer -seed="${FUZZ_SEED:-1}" -max_total_time="$s" -timeout=5 -rss_limit_mb=2048 \
+    -print_final_stats=1 \
     -artifact_prefix=build-fuzz/"$t"- "$work/corpus-$t" > "$log" 2>&1; then
     cat "$log"
     echo "fuzz: ${t}_fuzzer found a bug (report above; reproducer build-fuzz/$t-crash-*, -leak-* or -timeout-*," \

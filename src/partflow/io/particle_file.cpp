@@ -197,7 +197,13 @@ ParticleFile<Dim> read_snapshot(const std::string& path, long index) {
   } else {
     throw ConfigError(path + ": not a partflow snapshot (no group /snapshots or /snapshot)");
   }
-  const int dim = static_cast<int>(read_attribute(g.get(), "dimension", path)[0]);
+  // Attributes are doubles in the file: range-check before any integer cast
+  // (a damaged file may hold anything; found by fuzz/snapshot_fuzzer).
+  const double dimension = read_attribute(g.get(), "dimension", path)[0];
+  if (dimension != 2.0 && dimension != 3.0)
+    throw ConfigError(path + ": snapshot attribute \"dimension\" is " + std::to_string(dimension) +
+                      ", expected 2 or 3");
+  const int dim = static_cast<int>(dimension);
   if (dim != Dim)
     throw ConfigError(path + ": the snapshot is " + std::to_string(dim) +
                       "D but system.dimension = " + std::to_string(Dim));
@@ -207,7 +213,11 @@ ParticleFile<Dim> read_snapshot(const std::string& path, long index) {
                       " values, expected " + std::to_string(Dim));
   s.time = read_attribute(g.get(), "time", path)[0];
   s.strain = read_attribute(g.get(), "strain", path)[0];
-  s.step = static_cast<std::int64_t>(read_attribute(g.get(), "step", path)[0]);
+  const double step = read_attribute(g.get(), "step", path)[0];
+  if (!(step >= 0.0 && step < 9.0e18) || step != std::floor(step))
+    throw ConfigError(path + ": snapshot attribute \"step\" is " + std::to_string(step) +
+                      ", expected a whole number >= 0");
+  s.step = static_cast<std::int64_t>(step);
   s.lees_edwards_offset = read_attribute(g.get(), "lees_edwards_offset", path)[0];
 
   hsize_t n = 0;
