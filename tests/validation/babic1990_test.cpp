@@ -56,11 +56,10 @@ Value get(const nlohmann::json& s, const std::string& dotted) {
   return {summary_number(s, dotted), summary_stderr(s, dotted)};
 }
 
-// The rule of the report's "within?" columns (studies/babic1990.cpp within_band).
 void expect_within(const Value& ours, const PaperValue& paper, double band, const std::string& what) {
-  EXPECT_LE(std::abs(ours.mean - paper.value), band * std::abs(paper.value) + paper.rounding + 2.0 * ours.se)
+  EXPECT_TRUE(babic1990_within_band(ours.mean, ours.se, paper.value, paper.rounding, band))
       << what << ": ours " << ours.mean << " +- " << ours.se << ", paper " << paper.value << " (ours/paper "
-      << ours.mean / paper.value << ", band " << band << ")";
+      << ours.mean / paper.value << ", band " << band << ", rounding " << paper.rounding << ")";
   EXPECT_LT(ours.se, 0.01 * std::abs(ours.mean)) << what << ": the run is too short for the band to mean ~7%";
 }
 

@@ -182,8 +182,9 @@ Summary summarise(const TimeSeries& ts, const SummaryInputs& in) {
   // cell holds (sim/pressure_control.hpp): mu = stress_ratio, I = inertial_number_yy.
   out.values["inertial_number_yy"] = inertial_number(out.values.at("stress.inertial.yy"));
   std::vector<double> fluctuation_energy = tail.at("energy.translational");  // T_t* + T_r* + V* (Babic eq 9)
-  for (std::size_t k = 0; k < fluctuation_energy.size(); ++k)
-    fluctuation_energy[k] += tail.at("energy.rotational")[k] + tail.at("energy.potential")[k];
+  const auto& rotational = tail.at("energy.rotational");
+  const auto& potential = tail.at("energy.potential");
+  for (std::size_t k = 0; k < fluctuation_energy.size(); ++k) fluctuation_energy[k] += rotational[k] + potential[k];
   out.values["energy_balance_residual"] =
       energy_balance_residual(xy, tail.at("dissipation.total"), fluctuation_energy, tail.at("strain"));
   MeanEstimate tc;

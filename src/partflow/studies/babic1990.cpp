@@ -93,12 +93,6 @@ Agreement agreement_of(const ReferenceTable& classes, double B, double C) {
   return {classes.text(*r, "class"), classes.at(*r, "tolerance"), classes.at(*r, "tolerance_c")};
 }
 
-/// |ours - paper| <= band |paper| + rounding + 2 se: the agreement rule of
-/// the report and of tests/validation/babic1990_test.cpp.
-bool within_band(double ours, double se, double paper, double rounding, double band) {
-  return std::abs(ours - paper) <= band * std::abs(paper) + rounding + 2.0 * se;
-}
-
 /// The Table 1-3 columns beyond the stresses and c, judged at the tight
 /// points by the bands of data/reference/babic1990_quantity_bands.csv.
 std::string other_columns_section(const std::vector<const nlohmann::json*>& cases, const ReferenceTable& table,
@@ -132,7 +126,7 @@ std::string other_columns_section(const std::vector<const nlohmann::json*>& case
       const double paper = table.at(*r, q.paper);
       const double ours = summary_number(s, q.summary), se = summary_stderr(s, q.summary);
       if (std::abs(ours / paper - 1.0) > worst) worst = std::abs(ours / paper - 1.0), worst_column = q.label;
-      if (!within_band(ours, se, paper, table.half_unit(*r, q.paper), band)) within = false;
+      if (!babic1990_within_band(ours, se, paper, table.half_unit(*r, q.paper), band)) within = false;
     }
     md << "| " << B << " | " << fmt(C) << " | " << worst_column << " | " << fmt(100 * worst, 3) << "% | "
        << (within ? "yes" : "**no**") << " |\n";
@@ -162,6 +156,10 @@ std::string babic1990_case_config(double B, double C, FrictionLimit limit, std::
   const RunConfig c = load_config(os.str(), "babic1990", {});
   os << "warmup_strain = " << 0.1 * derive_plan(c, mean_particle_mass(c)).schedule.total_strain << "\n";
   return os.str();
+}
+
+bool babic1990_within_band(double ours, double se, double paper, double rounding, double band) {
+  return std::abs(ours - paper) <= band * std::abs(paper) + rounding + 2.0 * se;
 }
 
 std::string babic1990_summary_key(const std::string& paper_column) { return quantity(paper_column).summary; }
@@ -439,7 +437,8 @@ std::string babic1990_report(const nlohmann::json& results, const std::string& r
         const double dev = std::abs(ours / paper - 1.0);
         worst = std::max(worst, dev);
         const double tol = col == "c" ? agreement.tolerance_c : agreement.tolerance;
-        if (std::isfinite(tol) && !within_band(ours, se, paper, table.half_unit(static_cast<std::size_t>(r), col), tol))
+        if (std::isfinite(tol) &&
+            !babic1990_within_band(ours, se, paper, table.half_unit(static_cast<std::size_t>(r), col), tol))
           within = false;
       }
       md << "| " << B << " | " << fmt(C) << " | " << (cls.empty() ? "-" : cls) << " | " << fmt(100 * worst, 3) << "% | "

@@ -38,6 +38,11 @@ int run_babic1990(const Babic1990Options& options, const std::string& executable
 /// throws std::invalid_argument for a column partflow does not report.
 std::string babic1990_summary_key(const std::string& paper_column);
 
+/// The agreement rule of the report and of the validation tests:
+/// |ours - paper| <= band |paper| + rounding + 2 se, with `rounding` half a
+/// unit of the table's last printed digit (ReferenceTable::half_unit).
+bool babic1990_within_band(double ours, double se, double paper, double rounding, double band);
+
 /// The directory of the shipped reference tables (data/reference).
 std::string default_reference_dir();
 
