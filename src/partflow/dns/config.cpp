@@ -155,11 +155,15 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
                                            {"none", Arrangement::none},
                                            {"file", Arrangement::file}});
     const bool sc = c.arrangement == Arrangement::simple_cubic, from_file = c.arrangement == Arrangement::file;
-    c.solid_fraction =
-        s.number("solid_fraction", c.solid_fraction, 0.0, sc ? 0.5235 : (from_file ? 0.6 : 0.35), true,
-                 sc ? "0 < solid_fraction <= 0.5235 (touching spheres, pi/6)"
-                    : (from_file ? "0 < solid_fraction <= 0.6 (sets the box of a CSV file, which holds none)"
-                                 : "0 < solid_fraction <= 0.35 (random sequential addition jams near 0.38)"));
+    c.relax = s.boolean("relax", c.relax);
+    const bool grown = c.arrangement == Arrangement::random && c.relax;  // RSA then DEM growth to D
+    c.solid_fraction = s.number(
+        "solid_fraction", c.solid_fraction, 0.0, sc ? 0.5235 : (from_file ? 0.6 : (grown ? 0.5 : 0.35)), true,
+        sc ? "0 < solid_fraction <= 0.5235 (touching spheres, pi/6)"
+           : (from_file ? "0 < solid_fraction <= 0.6 (sets the box of a CSV file, which holds none)"
+                        : (grown ? "0 < solid_fraction <= 0.5 (random with relax: near hard-sphere freezing, 0.494)"
+                                 : "0 < solid_fraction <= 0.35 (random sequential addition jams near 0.38; up to "
+                                   "0.5 with dns.particles.relax = true)")));
     c.count = static_cast<int>(s.integer("count", c.count, 1, 10000, "1 <= count <= 10000"));
     c.diameter = s.number("diameter", c.diameter, 0.0, inf, true, "diameter > 0 (m)");
     c.seed = static_cast<std::uint64_t>(s.integer("seed", 1, 0, INT64_MAX, "seed >= 0"));
@@ -175,7 +179,6 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
     if (from_file && c.file.empty())
       s.fail("arrangement", "= \"file\" needs dns.particles.file (a CSV or a partflow snapshot .h5)");
     if (!from_file && !c.file.empty()) s.fail("file", "= \"" + c.file + "\": only with arrangement = \"file\"");
-    c.relax = s.boolean("relax", c.relax);
     if (c.relax && c.arrangement != Arrangement::random && !from_file)
       s.fail("relax", "= true: only with arrangement = \"random\" or \"file\"");
     c.relax_time = s.number("relax_time", c.relax_time, 0.0, 100.0, true,
@@ -256,7 +259,7 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
   DnsCase cs;
   try {
     DnsConfig placed = c;  // the placement alone; the relaxation (command line) keeps the box and count
-    placed.relax = false;
+    placed.assembly_hook = [](const DnsConfig&, SphereAssembly s) { return s; };
     cs = make_case(placed);
   } catch (const std::runtime_error& e) {
     throw DnsConfigError(source + ": dns.particles.solid_fraction = " + std::to_string(c.solid_fraction) +
@@ -299,9 +302,16 @@ DnsCase make_case(const DnsConfig& c) {
   }
   if (c.arrangement == Arrangement::simple_cubic)
     out.spheres = single_sphere(D, box);
-  else if (c.arrangement == Arrangement::random)
-    out.spheres = random_sequential_addition(c.count, D, box, c.seed, c.min_gap);
-  else
+  else if (c.arrangement == Arrangement::random) {
+    // Random sequential addition jams near phi = 0.38 (Feder 1980) and slows long before: above
+    // rsa_placement_limit the centres are placed as spheres of the diameter that fills that fraction
+    // and the DEM relaxation (relax = true, required there by the reader) grows them to D by pushing
+    // the overlaps apart, as partflow's own random-grow start does.
+    const double placed_d =
+        c.relax && c.solid_fraction > rsa_placement_limit ? D * std::cbrt(rsa_placement_limit / c.solid_fraction) : D;
+    out.spheres = random_sequential_addition(c.count, placed_d, box, c.seed, c.min_gap);
+    out.spheres.diameter = D;
+  } else
     out.spheres = SphereAssembly{D, box, {}};
   if (c.arrangement == Arrangement::file || c.relax) {
     if (!c.assembly_hook)

@@ -14,6 +14,10 @@
 
 namespace partflow::dns {
 
+/// Largest solid fraction at which random sequential addition places the spheres at full size;
+/// denser random assemblies (relax = true) are placed smaller and grown by the relaxation.
+inline constexpr double rsa_placement_limit = 0.3;
+
 struct DnsConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

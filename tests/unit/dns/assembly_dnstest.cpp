@@ -145,6 +145,25 @@ TEST(DnsAssembly, OverlappingFileIsRefusedUnlessRelaxedAndThenPushedApart) {
   EXPECT_EQ(run_dns_case("asm_diameter", other_d), 2);
   EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "asm_diameter" / "summary.json"));
 }
+TEST(DnsAssembly, DenseRandomAssemblyIsGrownByTheRelaxationAndRefusedWithoutIt) {
+  if (!fs::exists(PARTFLOW_BINARY)) GTEST_SKIP() << "partflow not built";
+  // phi = 0.45 is beyond random sequential addition (jams near 0.38): refused without relax,
+  // placed at phi = rsa_placement_limit and grown to D by the relaxation with it.
+  std::string dense = random_case;
+  dense.replace(dense.find("solid_fraction = 0.2"), 20, "solid_fraction = 0.45");
+  EXPECT_EQ(run_dns_case("asm_dense_refused", dense), 2);
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "asm_dense_refused" / "summary.json"));
+  dense.replace(dense.find("seed = 4\n"), 9, "seed = 4\nrelax = true\nmin_gap = 0.05\n");
+  ASSERT_EQ(run_dns_case("asm_dense", dense), 0);
+  const auto s = summary("asm_dense");
+  EXPECT_NEAR(s["derived"]["solid_fraction"].get<double>(), 0.45, 1e-12);
+  EXPECT_EQ(s["derived"]["particles"].get<int>(), 20);
+  const auto rows = spheres_csv(fs::temp_directory_path() / "asm_dense" / "spheres.csv");
+  ASSERT_EQ(rows.size(), 20u);
+  for (const auto& r : rows) EXPECT_DOUBLE_EQ(r[3], 1.0);  // grown to the full diameter
+  // min_gap + the relaxation margin 0.01 D, less 1e-6 d_c.
+  EXPECT_GE(smallest_gap(assembly(rows, s["derived"]["box"].get<double>())), 0.06 - 2e-6);
+}
 #endif
 
 }  // namespace
