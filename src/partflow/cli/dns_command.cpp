@@ -12,6 +12,7 @@
 
 #include "partflow/cli/dns_assembly.hpp"
 #include "partflow/dns/run.hpp"
+#include "partflow/version.hpp"
 
 namespace partflow {
 
@@ -145,6 +146,7 @@ int DnsCommand::run() const {
   // dns.particles.file and dns.particles.relax need io/ and sim/ (cli/dns_assembly); checked here,
   // before anything is written (the relaxation runs once, its result kept for the run).
   install_dns_assembly_hook(cfg);
+  cfg.build_commit = build_info::git_commit;
   dns::DnsCase cs;
   try {
     cs = dns::make_case(cfg);

@@ -67,6 +67,9 @@ struct DnsConfig {
   std::function<SphereAssembly(const DnsConfig&, SphereAssembly)> assembly_hook;
 
   std::string source = "<built-in default>";
+  /// Commit of the build that runs the case (set by the command line from build_info, which dns/ does
+  /// not link; written to summary.json and realisations.json so that every result names its code).
+  std::string build_commit = "unknown";
   std::string text;  // the TOML it was read from (stored with the run for --resume)
 };
 

@@ -409,6 +409,7 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
   j["complete"] = complete;
   j["steady"] = steady;
   j["source"] = cfg.source;
+  j["build"] = {{"git_commit", cfg.build_commit}};
   j["steps"] = solver.steps();
   j["time"] = solver.time();
   j["time_viscous"] = solver.time() / t_visc;
@@ -659,6 +660,7 @@ nlohmann::json run_realisations(const DnsConfig& cfg, const std::string& out_dir
     text << t << "\n";
     configs.push_back(load_dns_config(text.str(), cfg.source + " (seed " + std::to_string(seed) + ")"));
     configs.back().assembly_hook = cfg.assembly_hook;  // file reading and relaxation (command line)
+    configs.back().build_commit = cfg.build_commit;
     dirs.push_back(fs::path(out_dir) / ("seed_" + std::to_string(seed)));
     seeds.push_back(seed);
     if (fs::exists(dirs.back() / "config.toml")) {
@@ -688,6 +690,7 @@ nlohmann::json run_realisations(const DnsConfig& cfg, const std::string& out_dir
   out["complete"] = true;
   out["seeds"] = seeds;
   out["source"] = cfg.source;
+  out["build"] = {{"git_commit", cfg.build_commit}};
   std::ofstream(fs::path(out_dir) / "realisations.json") << out.dump(2) << "\n";
   return out;
 }
