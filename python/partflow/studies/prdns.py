@@ -1,0 +1,566 @@
+"""Random fixed assemblies and the single sphere: the PR-DNS ladder's rungs
+6, 7 and 9 over (phi, Re_m) (issue 13; report docs/validation/prdns_random.md).
+
+    PYTHONPATH=python python3 -m partflow.studies.prdns cases examples/dns/study
+    PYTHONPATH=python python3 -m partflow.studies.prdns commands examples/dns/study studies/prdns
+    PYTHONPATH=python python3 -m partflow.studies.prdns report --runs studies/prdns \\
+        --data docs/validation/data/prdns --figures docs/validation/figures/prdns --out docs/validation/prdns_random.md
+    PYTHONPATH=python python3 -m partflow.studies.prdns report --from-data --data docs/validation/data/prdns \\
+        --figures docs/validation/figures/prdns --out docs/validation/prdns_random.md
+
+`cases` writes one `partflow dns` case file per study point (the plan is
+PLAN below); `commands` prints the command that runs each, cheapest first
+(random points with `--realisations 5`; the same command again continues a
+stopped one); `report` reads the run directories (or the CSVs it wrote
+before) and writes the tables, figures and the markdown report, with the
+references each run's realisations.json carries (Tenneti, Garg & Subramaniam
+2011 eq 13; Beetstra, van der Hoef & Kuipers 2007; Hill, Koch & Ladd 2001;
+the slides' k_f and b_par fits; Schiller & Naumann 1933 for the single
+sphere). Needs numpy and matplotlib.
+"""
+import argparse
+import csv
+import datetime
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+# --------------------------------------------------------------------------
+# The plan
+
+# Random assemblies: count 20 (10 at phi = 0.1, so that every box is about
+# 3.7 D or less across and a D/dx = 20 grid stays below 80^3 cells), DEM
+# relaxed (Tenneti et al. 2011 use equilibrated configurations; above
+# phi = 0.3 the relaxation is also what grows them, docs/dns.md), least gap
+# 0.05 D (one cell at D/dx = 20).
+RANDOM_PHI = (0.1, 0.2, 0.3, 0.4)
+RANDOM_RE = (0.01, 20.0, 100.0)
+REALISATIONS = 5
+# (phi, Re_m) pairs run at D/dx = 20; Re_m = 100 only at phi = 0.2 and 0.4 (cost, see the report).
+RANDOM_POINTS = [(phi, re) for re in (0.01, 20.0) for phi in RANDOM_PHI] + [(0.2, 100.0), (0.4, 100.0)]
+# Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4): seed 1, Re_m = 20.
+RESOLUTION_POINTS = [(phi, 20.0, dx) for phi in (0.3, 0.4) for dx in (10, 30)]
+# Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
+SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 16), (100.0, 6, 16), (100.0, 4, 24)]
+
+
+def _count(phi):
+    return 10 if phi < 0.15 else 20
+
+
+def _name_random(phi, re, dx):
+    return f"random_phi{int(round(phi * 100)):02d}_re{re:g}_dx{dx}"
+
+
+def _name_single(re, L, dx):
+    return f"single_re{re:g}_L{L}_dx{dx}"
+
+
+def _run_keys(re):
+    """Run length: the Stokes cases stop at steady state; with convection the second half is averaged
+    (F is within 0.02% of its final value after 0.15 D^2/nu at Re_m = 20, docs/validation/prdns.md)."""
+    if re < 1.0:
+        return "end_time = 0.5\nsteady_rate = 1e-4\n"
+    if re <= 20.0:
+        return "end_time = 0.3\nsteady_rate = 0\naverage_from = 0.5\n"
+    return "end_time = 0.15\nsteady_rate = 0\naverage_from = 0.5\n"  # 0.15 D^2/nu = 25 D/|W| at phi = 0.4
+
+
+def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS):
+    name = _name_random(phi, re, dx)
+    how = (f"--realisations {realisations} --out {runs_dir}/{name}" if realisations > 1 else
+           f"--out {runs_dir}/{name}")
+    text = (f"# Random fixed assembly, phi = {phi:g}, Re_m = {re:g}, D/dx = {dx} (issue 13, rungs 7 and 9;\n"
+            f"# docs/validation/prdns_random.md). Written by `python3 -m partflow.studies.prdns cases`.\n"
+            f"# partflow dns {study_dir}/{name}.toml {how} --threads 1\n"
+            "[dns.particles]\narrangement = \"random\"\n"
+            f"count = {_count(phi)}\nsolid_fraction = {phi:g}\nseed = 1\nmin_gap = 0.05\nrelax = true\n"
+            f"[dns.fluid]\nre_m = {re:g}\nconvection = {'false' if re < 1.0 else 'true'}\n"
+            f"[dns.grid]\ncells_per_diameter = {dx}\n"
+            f"[dns.run]\n{_run_keys(re)}"
+            "[dns.output]\nfields = false\n")
+    return name, text
+
+
+def single_case(re, L, dx, study_dir, runs_dir):
+    name = _name_single(re, L, dx)
+    phi = math.pi / (6.0 * L ** 3)
+    run = ("end_time = 3.0\nsteady_rate = 1e-3\n" if re < 10 else
+           "end_time = 0.3\nsteady_rate = 1e-3\naverage_from = 0.5\n")  # 0.3 D^2/nu = 30 D/U at Re = 100
+    text = (f"# One sphere in a periodic box L = {L} D (phi = pi/(6 (L/D)^3)), Re = {re:g}, D/dx = {dx},\n"
+            "# mean flow along (1, 0.8, 0.6), away from the images' wakes (issue 13, rung 6; Schiller &\n"
+            "# Naumann 1933; docs/validation/prdns_random.md). Written by `python3 -m partflow.studies.prdns cases`.\n"
+            f"# partflow dns {study_dir}/{name}.toml --out {runs_dir}/{name} --threads 1\n"
+            f"[dns.particles]\narrangement = \"simple_cubic\"\nsolid_fraction = {phi:.12g}\n"
+            f"[dns.fluid]\nre_m = {re:g}\nconvection = true\ndirection = [1.0, 0.8, 0.6]\n"
+            f"[dns.grid]\ncells_per_diameter = {dx}\n[dns.run]\n{run}[dns.output]\nfields = false\n")
+    return name, text
+
+
+def _cost(kind, p):
+    """Rough cost (cells x steps) to order the runs cheapest first."""
+    if kind == "random":
+        phi, re, dx = p
+        L = (_count(phi) * math.pi / (6 * phi)) ** (1 / 3)
+        cells = (L * dx) ** 3
+        # Stokes: viscous steps 0.15 h^2/nu to 0.5 D^2/nu (an upper bound: most stop earlier); with
+        # convection: CFL steps 0.5 h / (3 |W|), |W| = Re_m nu / ((1 - phi) D)
+        steps = 0.5 * dx ** 2 / 0.15 if re < 1 else (0.3 if re <= 20 else 0.15) * 6 * re / (1 - phi) * dx
+        return cells * steps * (REALISATIONS if (phi, re) in RANDOM_POINTS and dx == 20 else 1)
+    re, L, dx = p
+    return (L * dx) ** 3 * (3.0 * dx ** 2 / 0.15 if re < 10 else 0.3 * 6 * re * dx)
+
+
+def plan(study_dir, runs_dir):
+    """(name, text, command, cost) of every case, cheapest first."""
+    out = []
+    for phi, re in RANDOM_POINTS:
+        name, text = random_case(phi, re, 20, study_dir, runs_dir)
+        out.append((name, text, _cost("random", (phi, re, 20))))
+    for phi, re, dx in RESOLUTION_POINTS:
+        name, text = random_case(phi, re, dx, study_dir, runs_dir, realisations=1)
+        out.append((name, text, _cost("random", (phi, re, dx))))
+    for re, L, dx in SINGLE_SPHERE:
+        name, text = single_case(re, L, dx, study_dir, runs_dir)
+        out.append((name, text, _cost("single", (re, L, dx))))
+    rows = []
+    for name, text, cost in out:
+        command = next(l[2:] for l in text.splitlines() if l.startswith("# partflow dns"))
+        rows.append((name, text, command, cost))
+    return sorted(rows, key=lambda r: r[3])
+
+
+def write_cases(study_dir, runs_dir):
+    os.makedirs(study_dir, exist_ok=True)
+    for name, text, _, _ in plan(study_dir, runs_dir):
+        with open(os.path.join(study_dir, name + ".toml"), "w") as f:
+            f.write(text)
+
+
+# --------------------------------------------------------------------------
+# Reading the runs
+
+
+def _q(j, key):
+    """(mean, standard error) of a quantity of realisations.json."""
+    q = j["quantities"].get(key)
+    return (q["mean"], q["stderr"], q["count"]) if q else (math.nan, math.nan, 0)
+
+
+def _s(j, path):
+    """A scalar of summary.json by dotted path (the mean of {mean, stderr} entries)."""
+    v = j
+    for k in path.split("."):
+        v = v[k]
+    return v["mean"] if isinstance(v, dict) and "mean" in v else v
+
+
+RANDOM_COLUMNS = ["phi", "re_m", "cells_per_diameter", "realisations", "F", "F_se", "tenneti", "beetstra",
+                  "hill_koch_ladd", "kf_W2", "kf_W2_se", "slides_kf_W2", "b_par", "b_par_se", "slides_b_par",
+                  "b_22", "b_22_se", "b_33", "b_33_se", "diss_over_pi", "diss_over_pi_se", "L_par", "L_par_se",
+                  "L_int", "L_int_se", "l_kolmogorov", "l_taylor", "F_values", "commit"]
+
+
+def read_random(runs_dir):
+    rows = []
+    for phi, re in RANDOM_POINTS:
+        d = os.path.join(runs_dir, _name_random(phi, re, 20))
+        path = os.path.join(d, "realisations.json")
+        if not os.path.exists(path):
+            continue
+        j = json.load(open(path))
+        r = j["reference"]
+        row = dict(phi=phi, re_m=re, cells_per_diameter=j["derived"]["cells_per_diameter"],
+                   realisations=j["realisations"], tenneti=r["tenneti_2011"], beetstra=r["beetstra_2007_total_force"],
+                   hill_koch_ladd=r["hill_koch_ladd_2001"], slides_kf_W2=r["slides_kf_over_W2"],
+                   slides_b_par=r["slides_b11"], l_kolmogorov=r["implied_dissipation_length_over_D"]["kolmogorov"],
+                   l_taylor=r["implied_dissipation_length_over_D"]["taylor"],
+                   commit=j.get("build", {}).get("git_commit", "unknown"))
+        for col, key in (("F", "drag"), ("kf_W2", "k_f_over_W2"), ("b_par", "slip_frame.b_par"),
+                         ("b_22", "slip_frame.anisotropy.22"), ("b_33", "slip_frame.anisotropy.33"),
+                         ("diss_over_pi", "budget_dissipation_over_pi"),
+                         ("L_par", "parallel_integral_length_over_D"), ("L_int", "interparticle_length_over_D")):
+            m, se, _ = _q(j, key)
+            row[col], row[col + "_se"] = m, se
+        row["F_values"] = " ".join(f"{v:.5g}" for v in j["quantities"]["drag"]["values"])
+        rows.append(row)
+    return rows
+
+
+RESOLUTION_COLUMNS = ["phi", "re_m", "cells_per_diameter", "F", "kf_W2", "b_par", "diss_over_pi", "slides_kf_W2",
+                      "slides_b_par", "commit"]
+
+
+def _summary_row(path, phi, re):
+    j = json.load(open(path))
+    return dict(phi=phi, re_m=re, cells_per_diameter=j["derived"]["cells_per_diameter"], F=_s(j, "drag"),
+                kf_W2=_s(j, "k_f_over_W2"), b_par=j["slip_frame"]["b_par"]["mean"] if isinstance(
+                    j["slip_frame"]["b_par"], dict) else j["slip_frame"]["b_par"],
+                diss_over_pi=_s(j, "budget_dissipation_over_pi"), slides_kf_W2=j["reference"]["slides_kf_over_W2"],
+                slides_b_par=j["reference"]["slides_b11"], commit=j.get("build", {}).get("git_commit", "unknown"))
+
+
+def read_resolution(runs_dir):
+    rows = []
+    for phi, re, dx in sorted(set(RESOLUTION_POINTS) | {(p, r, 20) for p, r, _ in RESOLUTION_POINTS}):
+        if dx == 20:  # seed 1 of the realisation run
+            path = os.path.join(runs_dir, _name_random(phi, re, 20), "seed_1", "summary.json")
+        else:
+            path = os.path.join(runs_dir, _name_random(phi, re, dx), "summary.json")
+        if os.path.exists(path):
+            rows.append(_summary_row(path, phi, re))
+    return rows
+
+
+SINGLE_COLUMNS = ["re", "box_over_D", "cells_per_diameter", "F", "schiller_naumann", "steady", "commit"]
+
+
+def read_single(runs_dir):
+    rows = []
+    for re, L, dx in SINGLE_SPHERE:
+        path = os.path.join(runs_dir, _name_single(re, L, dx), "summary.json")
+        if not os.path.exists(path):
+            continue
+        j = json.load(open(path))
+        rows.append(dict(re=re, box_over_D=L, cells_per_diameter=dx, F=_s(j, "drag"),
+                         schiller_naumann=1.0 + 0.15 * re ** 0.687, steady=j["steady"],
+                         commit=j.get("build", {}).get("git_commit", "unknown")))
+    return rows
+
+
+def write_csv(path, rows, columns):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in columns})
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        return []
+    out = []
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            row = {}
+            for k, v in r.items():
+                try:
+                    row[k] = float(v)
+                except ValueError:
+                    row[k] = v
+            out.append(row)
+    return out
+
+
+# --------------------------------------------------------------------------
+# Analysis
+
+
+def extrapolate_in_h(dx, values):
+    """F(h) = F_inf + C h^p through three grids (h = 1/dx): (F_inf, p), or the two finest with p = 1 and 2
+    when the three are not monotone (Richardson extrapolation)."""
+    h = 1.0 / np.asarray(dx, float)
+    f = np.asarray(values, float)
+    order = np.argsort(h)
+    h, f = h[order], f[order]
+    out = {"p1": f[0] + (f[0] - f[1]) / (h[1] / h[0] - 1.0),
+           "p2": f[0] + (f[0] - f[1]) / ((h[1] / h[0]) ** 2 - 1.0)}
+    if len(f) >= 3 and (f[1] - f[0]) * (f[2] - f[1]) > 0:
+        r = (f[2] - f[1]) / (f[1] - f[0])
+        # h ratios are 2 (10 -> 20) and 1.5 (20 -> 30): solve r = (h2^p - h1^p)/(h1^p - h0^p) for p by bisection
+        g = lambda p: (h[2] ** p - h[1] ** p) / (h[1] ** p - h[0] ** p) - r
+        lo, hi = 0.05, 6.0
+        if g(lo) * g(hi) < 0:
+            for _ in range(100):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if g(lo) * g(mid) > 0 else (lo, mid)
+            p = 0.5 * (lo + hi)
+            C = (f[1] - f[0]) / (h[1] ** p - h[0] ** p)
+            out["p"], out["inf"] = p, f[0] - C * h[0] ** p
+    return out
+
+
+def extrapolate_in_L(L, F, p=2.0):
+    """F(L) = F_inf + C L^-p through the two largest boxes."""
+    o = np.argsort(L)[::-1]
+    L1, L2 = float(L[o[0]]), float(L[o[1]])
+    F1, F2 = float(F[o[0]]), float(F[o[1]])
+    C = (F2 - F1) / (L2 ** -p - L1 ** -p)
+    return F1 - C * L1 ** -p
+
+
+# --------------------------------------------------------------------------
+# Figures
+
+
+def figures(random_rows, res_rows, fig_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    os.makedirs(fig_dir, exist_ok=True)
+    made = []
+    res_list = sorted({r["re_m"] for r in random_rows})
+    colours = dict(zip(res_list, ["tab:blue", "tab:orange", "tab:green", "tab:red"]))
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.4))
+    for re in res_list:
+        rs = sorted([r for r in random_rows if r["re_m"] == re], key=lambda r: r["phi"])
+        phi = [r["phi"] for r in rs]
+        c = colours[re]
+        ax[0].errorbar(phi, [r["F"] for r in rs], yerr=[r["F_se"] for r in rs], fmt="o", color=c,
+                       label=f"partflow, Re_m = {re:g}")
+        ax[0].plot(phi, [r["tenneti"] for r in rs], "-", color=c, label=f"Tenneti 2011, Re_m = {re:g}")
+        ax[0].fill_between(phi, [min(r["tenneti"], r["beetstra"], r["hill_koch_ladd"]) for r in rs],
+                           [max(r["tenneti"], r["beetstra"], r["hill_koch_ladd"]) for r in rs], color=c, alpha=0.15)
+        ax[1].errorbar(phi, [r["kf_W2"] for r in rs], yerr=[r["kf_W2_se"] for r in rs], fmt="o", color=c,
+                       label=f"partflow, Re_m = {re:g}")
+        ax[1].plot(phi, [r["slides_kf_W2"] for r in rs], "-", color=c, label="slides, |W|^2")
+        ax[1].plot(phi, [0.5 * r["slides_kf_W2"] for r in rs], ":", color=c, label="slides, |W|^2/2")
+        ax[2].errorbar(phi, [r["b_par"] for r in rs], yerr=[r["b_par_se"] for r in rs], fmt="o", color=c,
+                       label=f"partflow, Re_m = {re:g}")
+        ax[2].plot(phi, [r["slides_b_par"] for r in rs], "-", color=c, label="slides' fit")
+    ax[0].set_yscale("log")
+    ax[0].set_ylabel("F (normalised drag)")
+    ax[1].set_ylabel("k_f / |<W>|^2")
+    ax[2].set_ylabel("b_par (slip frame)")
+    for a in ax:
+        a.set_xlabel("phi")
+        a.legend(fontsize=6)
+    ax[0].set_title("drag: points +- SE over realisations; band: Tenneti, Beetstra, HKL")
+    ax[1].set_title("gas-phase fluctuation energy")
+    ax[2].set_title("anisotropy along the mean slip")
+    fig.tight_layout()
+    p = os.path.join(fig_dir, "random_assemblies.png")
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    made.append(p)
+    if res_rows:
+        fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+        for phi in sorted({r["phi"] for r in res_rows}):
+            rs = sorted([r for r in res_rows if r["phi"] == phi], key=lambda r: r["cells_per_diameter"])
+            h = [1.0 / r["cells_per_diameter"] for r in rs]
+            ax[0].plot(h, [r["kf_W2"] for r in rs], "o-", label=f"phi = {phi:g}")
+            ax[0].axhline(0.5 * rs[0]["slides_kf_W2"], ls=":", color=ax[0].lines[-1].get_color())
+            ax[1].plot(h, [r["F"] for r in rs], "o-", label=f"phi = {phi:g}")
+        ax[0].set_xlabel("dx / D")
+        ax[0].set_ylabel("k_f / |<W>|^2 (dotted: slides' fit with |W|^2/2)")
+        ax[1].set_xlabel("dx / D")
+        ax[1].set_ylabel("F")
+        for a in ax:
+            a.set_xlim(left=0)
+            a.legend()
+        fig.suptitle("resolution at Re_m = 20, one assembly per phi (seed 1)")
+        fig.tight_layout()
+        p = os.path.join(fig_dir, "resolution.png")
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        made.append(p)
+    return made
+
+
+# --------------------------------------------------------------------------
+# The report
+
+
+def _pm(v, s, digits=3):
+    if s is None or (isinstance(s, float) and math.isnan(s)):
+        return f"{v:.{digits}g}"
+    return f"{v:.{digits}g} +- {s:.2g}"
+
+
+def _pct(a, b):
+    return f"{100.0 * (a / b - 1.0):+.1f}%"
+
+
+def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel):
+    L = []
+    w = L.append
+    w("# PR-DNS over (phi, Re_m): random assemblies and the single sphere (issue 13, rungs 6, 7, 9, 10)")
+    w("")
+    w(f"Generated by `python3 -m partflow.studies.prdns report` on {prov['date']} from runs of partflow "
+      f"commit {prov['commits']} (the commit each summary.json names). Tables: `{data_rel}/`; figures: "
+      f"`{fig_rel}/`. The ladder's other rungs and the method are in [prdns.md](prdns.md).")
+    w("")
+    w("## Set-up")
+    w("")
+    w("- Random assemblies: 20 spheres (10 at phi = 0.1; boxes 2.97-3.74 D), random sequential addition with a "
+      "least gap of 0.05 D, then the frictionless DEM relaxation (`dns.particles.relax`; above phi = 0.3 it also "
+      "grows spheres placed smaller, docs/dns.md). Seeds 1-5 per point, D/dx = 20 (the actual D/dx, rounded to "
+      "whole cells, is in the CSV). Stokes limit Re_m = 0.01 without convection, run to abs(dF/dt)/F < 1e-4 per "
+      "D^2/nu; Re_m = 20 to t = 0.3 D^2/nu and Re_m = 100 to 0.15 D^2/nu, averaged over the second half.")
+    w("- Errors: standard error over the realisations (s/sqrt(n)); the time-averaging error of each run is "
+      "far smaller (below 1e-3 relative) and is not added.")
+    w("- References (each realisations.json): Tenneti et al. (2011) eq 13; Beetstra et al. (2007) and Hill, "
+      "Koch & Ladd (2001), both as total force (docs/dns.md says how each is normalised); the slides' "
+      "k_f/abs(<W>)^2 = 2 phi + 2.5 phi (1 - phi)^3 exp(-phi Re_m^(1/2)) and their b_par fit.")
+    w("- Commands: `python3 -m partflow.studies.prdns cases examples/dns/study` writes the case files; each "
+      "file's header has its command; `... commands examples/dns/study studies/prdns` prints them all.")
+    w("")
+    w("## Rung 7: drag of random assemblies")
+    w("")
+    if random_rows:
+        w(f"![drag, k_f and b_par against phi]({fig_rel}/random_assemblies.png)")
+        w("")
+        w("| phi | Re_m | n | F (+- SE) | per seed | Tenneti 2011 | vs Tenneti | Beetstra 2007 | HKL 2001 | "
+          "within 5% of Tenneti | in the bracket +- 5% |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in sorted(random_rows, key=lambda r: (r["re_m"], r["phi"])):
+            lo = min(r["tenneti"], r["beetstra"], r["hill_koch_ladd"])
+            hi = max(r["tenneti"], r["beetstra"], r["hill_koch_ladd"])
+            within = abs(r["F"] / r["tenneti"] - 1) <= 0.05
+            bracket = 0.95 * lo <= r["F"] <= 1.05 * hi
+            w(f"| {r['phi']:g} | {r['re_m']:g} | {int(r['realisations'])} | {_pm(r['F'], r['F_se'], 4)} | "
+              f"{r['F_values']} | {r['tenneti']:.4g} | {_pct(r['F'], r['tenneti'])} | {r['beetstra']:.4g} | "
+              f"{r['hill_koch_ladd']:.4g} | {'yes' if within else 'no'} | {'yes' if bracket else 'no'} |")
+        w("")
+    w("## Rung 9: gas-phase fluctuations against the slides' fits")
+    w("")
+    if random_rows:
+        w("| phi | Re_m | k_f/abs(W)^2 | slides (abs(W)^2) | vs | slides (abs(W)^2/2) | vs | b_par | slides | vs | "
+          "b_22, b_33 | dissipation/Pi | L_par/D | L_int/D |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in sorted(random_rows, key=lambda r: (r["re_m"], r["phi"])):
+            w(f"| {r['phi']:g} | {r['re_m']:g} | {_pm(r['kf_W2'], r['kf_W2_se'])} | {r['slides_kf_W2']:.3g} | "
+              f"{_pct(r['kf_W2'], r['slides_kf_W2'])} | {0.5 * r['slides_kf_W2']:.3g} | "
+              f"{_pct(r['kf_W2'], 0.5 * r['slides_kf_W2'])} | {_pm(r['b_par'], r['b_par_se'])} | "
+              f"{r['slides_b_par']:.3g} | {_pct(r['b_par'], r['slides_b_par'])} | "
+              f"{_pm(r['b_22'], r['b_22_se'], 2)}, {_pm(r['b_33'], r['b_33_se'], 2)} | "
+              f"{_pm(r['diss_over_pi'], r['diss_over_pi_se'])} | {_pm(r['L_par'], r['L_par_se'])} | "
+              f"{_pm(r['L_int'], r['L_int_se'])} |")
+        w("")
+        w("Which normaliser the data support: the root-mean-square of the relative deviations over all points is "
+          f"{_rms([r['kf_W2'] / r['slides_kf_W2'] - 1 for r in random_rows]):.2f} with abs(<W>)^2 and "
+          f"{_rms([r['kf_W2'] / (0.5 * r['slides_kf_W2']) - 1 for r in random_rows]):.2f} with abs(<W>)^2/2.")
+        w("")
+    w("### Resolution of k_f (the slides' study: D/dx = 10, 20, 30 at phi = 0.3, 0.4)")
+    w("")
+    if res_rows:
+        w(f"![k_f and F against dx]({fig_rel}/resolution.png)")
+        w("")
+        w("| phi | Re_m | D/dx | F | k_f/abs(W)^2 | b_par | dissipation/Pi |")
+        w("|---|---|---|---|---|---|---|")
+        for r in sorted(res_rows, key=lambda r: (r["phi"], r["cells_per_diameter"])):
+            w(f"| {r['phi']:g} | {r['re_m']:g} | {r['cells_per_diameter']:.1f} | {r['F']:.4g} | {r['kf_W2']:.3g} | "
+              f"{r['b_par']:.3g} | {r['diss_over_pi']:.3g} |")
+        w("")
+        for phi in sorted({r["phi"] for r in res_rows}):
+            rs = [r for r in res_rows if r["phi"] == phi]
+            if len(rs) < 2:
+                continue
+            dx = [r["cells_per_diameter"] for r in rs]
+            for key, label in (("F", "F"), ("kf_W2", "k_f/abs(W)^2")):
+                e = extrapolate_in_h(dx, [r[key] for r in rs])
+                fine = max(rs, key=lambda r: r["cells_per_diameter"])
+                txt = f"two finest grids p = 1: {e['p1']:.4g}, p = 2: {e['p2']:.4g}"
+                if "p" in e:
+                    txt = f"three grids p = {e['p']:.2f}, limit {e['inf']:.4g}; " + txt
+                w(f"- phi = {phi:g}, {label}: {txt} (finest grid {fine[key]:.4g}, "
+                  f"{_pct(fine[key], e.get('inf', e['p1']))} from the limit).")
+        w("")
+    w("## Rung 10: implied dissipation length scales")
+    w("")
+    if random_rows:
+        w("From k_f, F and Pi = rho_f (1 - phi) eps_f (prdns.md, rung 10): Kolmogorov scaling "
+          "eps ~ k^(3/2)/l and Taylor scaling eps ~ 2 nu k / l^2 give the length l that each would need.")
+        w("")
+        w("| phi | Re_m | l/D Kolmogorov | l/D Taylor |")
+        w("|---|---|---|---|")
+        for r in sorted(random_rows, key=lambda r: (r["phi"], r["re_m"])):
+            w(f"| {r['phi']:g} | {r['re_m']:g} | {r['l_kolmogorov']:.3g} | {r['l_taylor']:.3g} |")
+        w("")
+        kol = [r["l_kolmogorov"] for r in random_rows]
+        tay = [r["l_taylor"] for r in random_rows]
+        w(f"Over all points l/D spans a factor {max(kol) / min(kol):.3g} under Kolmogorov scaling and "
+          f"{max(tay) / min(tay):.3g} under Taylor scaling.")
+        w("")
+    w("## Rung 6: one sphere against Schiller & Naumann (1933)")
+    w("")
+    if single_rows:
+        w("| Re | L/D | D/dx | F | Schiller-Naumann | F/SN - 1 | steady |")
+        w("|---|---|---|---|---|---|---|")
+        for r in sorted(single_rows, key=lambda r: (r["re"], r["cells_per_diameter"], r["box_over_D"])):
+            w(f"| {r['re']:g} | {r['box_over_D']:g} | {r['cells_per_diameter']:g} | {r['F']:.4g} | "
+              f"{r['schiller_naumann']:.4g} | {_pct(r['F'], r['schiller_naumann'])} | {r['steady']} |")
+        w("")
+        for re in sorted({r["re"] for r in single_rows}):
+            dxs = sorted({r["cells_per_diameter"] for r in single_rows if r["re"] == re})
+            base = [r for r in single_rows if r["re"] == re and r["cells_per_diameter"] == dxs[0]]
+            if len(base) >= 2:
+                Ls = np.array([r["box_over_D"] for r in base])
+                Fs = np.array([r["F"] for r in base])
+                sn = base[0]["schiller_naumann"]
+                e1, e2 = extrapolate_in_L(Ls, Fs, 1.0), extrapolate_in_L(Ls, Fs, 2.0)
+                w(f"- Re = {re:g}: two largest boxes extrapolated with F_inf + C L^-p: p = 1: {e1:.4g} "
+                  f"({_pct(e1, sn)}), p = 2: {e2:.4g} ({_pct(e2, sn)}).")
+        w("")
+    return "\n".join(L) + "\n"
+
+
+def _rms(v):
+    v = [x for x in v if not math.isnan(x)]
+    return math.sqrt(sum(x * x for x in v) / len(v)) if v else math.nan
+
+
+def report(args):
+    if args.from_data:
+        random_rows = read_csv(os.path.join(args.data, "random.csv"))
+        res_rows = read_csv(os.path.join(args.data, "resolution.csv"))
+        single_rows = read_csv(os.path.join(args.data, "single_sphere.csv"))
+    else:
+        random_rows, res_rows, single_rows = read_random(args.runs), read_resolution(args.runs), read_single(args.runs)
+        write_csv(os.path.join(args.data, "random.csv"), random_rows, RANDOM_COLUMNS)
+        write_csv(os.path.join(args.data, "resolution.csv"), res_rows, RESOLUTION_COLUMNS)
+        write_csv(os.path.join(args.data, "single_sphere.csv"), single_rows, SINGLE_COLUMNS)
+    for r in single_rows:
+        if isinstance(r.get("steady"), str):
+            r["steady"] = r["steady"] == "True"
+    commits = sorted({str(r.get("commit")) for r in random_rows + res_rows + single_rows})
+    prov = dict(date=datetime.date.today().isoformat(), commits=", ".join(commits) or "none")
+    figures(random_rows, res_rows, args.figures)
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    text = report_markdown(random_rows, res_rows, single_rows, prov, os.path.relpath(args.figures, out_dir),
+                           os.path.relpath(args.data, out_dir))
+    if args.notes and os.path.exists(args.notes):
+        text += "\n" + open(args.notes).read()
+    with open(args.out, "w") as f:
+        f.write(text)
+    print(f"wrote {args.out} ({len(random_rows)} random points, {len(res_rows)} resolution runs, "
+          f"{len(single_rows)} single-sphere runs)")
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m partflow.studies.prdns", description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("cases", help="write the case files of the study")
+    c.add_argument("study_dir")
+    c.add_argument("--runs", default="studies/prdns", help="run directory named in the files' commands")
+    m = sub.add_parser("commands", help="print the command of every case, cheapest first")
+    m.add_argument("study_dir")
+    m.add_argument("runs_dir")
+    rp = sub.add_parser("report", help="tables, figures and the markdown report")
+    rp.add_argument("--runs", default="studies/prdns")
+    rp.add_argument("--from-data", action="store_true", help="read the CSVs in --data instead of the runs")
+    rp.add_argument("--data", default="docs/validation/data/prdns")
+    rp.add_argument("--figures", default="docs/validation/figures/prdns")
+    rp.add_argument("--out", default="docs/validation/prdns_random.md")
+    rp.add_argument("--notes", default="docs/validation/data/prdns/discussion.md",
+                    help="hand-written discussion appended to the report (if the file exists)")
+    a = ap.parse_args(argv)
+    if a.cmd == "cases":
+        write_cases(a.study_dir, a.runs)
+        print(f"wrote {len(plan(a.study_dir, a.runs))} case files into {a.study_dir}")
+        return 0
+    if a.cmd == "commands":
+        for _, _, command, _ in plan(a.study_dir, a.runs_dir):
+            print(command)
+        return 0
+    return report(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
