@@ -287,6 +287,7 @@ class Pass {
     const V tangential_stiffness = hn::Set(d, law_.tangential_stiffness);
     const V two_zeta_t = hn::Set(d, 2.0 * law_.tangential_damping_ratio);
     const V friction = hn::Set(d, law_.friction);
+    const V arm_shift = hn::Set(d, law_.arm_shift);
     const V dt = hn::Set(d, a_.dt);
     for (int c0 = 0; c0 < padded; c0 += lanes) {
       const VI k = hn::Load(di, b.pair + c0);
@@ -335,7 +336,7 @@ class Pass {
       const V cn = hn::Mul(f, hn::Mul(two_zeta, damping_scale));
       V fn = hn::Sub(spring_force, hn::Mul(cn, vn));
       if (!law_.tensile_normal_force) fn = hn::IfThenElse(hn::Lt(fn, zero), zero, fn);  // std::max(fn, 0.0)
-      const V limit = law_.limit_is_spring ? spring_force : fn;
+      const V limit = law_.limit_is_spring ? spring_force : (law_.limit_is_absolute ? hn::Abs(fn) : fn);
 
       // SpringSlider::evaluate (contact/tangential.hpp): Babic eqs 5-6,
       // Cundall & Strack 1979. Rotate the spring into the tangent plane
@@ -371,6 +372,7 @@ class Pass {
         hn::Store(spring[e], d, b.spring[e] + c0);
       }
       for (int e = 0; e < S; ++e) hn::Store(torque[e], d, b.torque_per_radius[e] + c0);
+      hn::Store(hn::Mul(arm_shift, overlap), d, b.arm_shift + c0);  // ContactLaw::torque_arm_shift
       max_ratio_ = hn::Max(max_ratio_, hn::Mul(overlap, inverse_diameter));
     }
     // Stage 3, in pair order (pair_kernel.hpp run_batch).
@@ -387,9 +389,17 @@ class Pass {
         hist[k].tangential_spring[e] = b.spring[e][c];
         out.on_partner[e] = b.force[e][c];
       }
-      for (int e = 0; e < S; ++e) out.torque_per_radius[e] = b.torque_per_radius[e][c];
+      // Torque arms a = R - shift, as pair_kernel.hpp run_batch forms them: with the radius arm
+      // shift = 0, and R - 0 and 1 - 0 / R are exact, so those torques are R (F x n) bit for bit.
+      const double shift = b.arm_shift[c];
+      const double partner_arm_over_radius = 1.0 - shift * a_.inverse_radius[j];
+      Spin<Dim> t;
+      for (int e = 0; e < S; ++e) {
+        t[e] = b.torque_per_radius[e][c];
+        out.torque_per_radius[e] = partner_arm_over_radius * t[e];
+      }
       particle_force[i] -= out.on_partner;
-      particle_torque[i] += radius[i] * out.torque_per_radius;
+      particle_torque[i] += (radius[i] - shift) * t;
       if (j < owned_end_) [[likely]] {
         particle_force[j] += out.on_partner;
         particle_torque[j] += radius[j] * out.torque_per_radius;
@@ -480,7 +490,6 @@ namespace {
 template <class Normal>
 std::optional<SimdLaw> common_law(const ContactLaw<Normal>& law, NormalModel model) {
   const auto& [normal, damping, tangential, spring_form, tensile_normal_force, arm_shift] = law;
-  if (arm_shift != 0.0) return std::nullopt;  // torque_arm = "contact_point": the scalar kernel
   const auto& [zeta_n] = damping;
   const auto& [k_t, zeta_t, mu, limit] = tangential;
   SimdLaw s;
@@ -490,12 +499,17 @@ std::optional<SimdLaw> common_law(const ContactLaw<Normal>& law, NormalModel mod
   s.tangential_stiffness = k_t;
   s.tangential_damping_ratio = zeta_t;
   s.friction = mu;
+  s.arm_shift = arm_shift;
   switch (limit) {
     case FrictionLimit::elastic:
       s.limit_is_spring = true;
       break;
     case FrictionLimit::total:
       s.limit_is_spring = false;
+      break;
+    case FrictionLimit::total_absolute:
+      s.limit_is_spring = false;
+      s.limit_is_absolute = true;
       break;
     default:
       return std::nullopt;

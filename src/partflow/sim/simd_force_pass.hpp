@@ -44,8 +44,10 @@ struct SimdLaw {
   double tangential_stiffness = 0.0;
   double tangential_damping_ratio = 0.0;
   double friction = 0.0;
-  bool limit_is_spring = true;  // FrictionLimit::elastic; false: total
-  bool incremental = false;     // NormalSpring::incremental
+  bool limit_is_spring = true;     // FrictionLimit::elastic; false: total or total_absolute
+  bool limit_is_absolute = false;  // FrictionLimit::total_absolute: |spring + dashpot| (LAMMPS)
+  double arm_shift = 0.0;          // ContactLaw::arm_shift: torque arms R - arm_shift delta
+  bool incremental = false;        // NormalSpring::incremental
   bool tensile_normal_force = true;
 };
 
@@ -75,6 +77,7 @@ struct SimdBatch {
   alignas(64) double force[Dim][size];  // on j
   alignas(64) double torque_per_radius[spin][size];
   alignas(64) double spring[Dim][size];
+  alignas(64) double arm_shift[size];  // R - torque arm (0 for the radius arm)
 };
 
 /// The pairs [begin, end) of `a` as process_pairs<false> computes them

@@ -137,12 +137,16 @@ TEST(SimdForcePass, OneStepAgreesWithScalar3D) {
   one_step_agrees<3>({3, "linear",
                       "friction_limit = \"total\"\ntensile_normal_force = false\nnormal_spring = \"incremental\"\n"
                       "tangential_damping_ratio = 0.3\n"});
+  // LAMMPS' conventions (bench/vs_lammps.sh): the cap mu |F_n| of the total and the arm R - delta/2.
+  one_step_agrees<3>({3, "linear", "friction_limit = \"total_absolute\"\ntorque_arm = \"contact_point\"\n"});
+  one_step_agrees<3>({3, "hertz", "friction_limit = \"total_absolute\"\n"});
 }
 
 TEST(SimdForcePass, OneStepAgreesWithScalar2D) {
   one_step_agrees<2>({2, "linear", ""});
   one_step_agrees<2>({2, "hertz", ""});
   one_step_agrees<2>({2, "power", "friction_limit = \"total\"\ntangential_damping_ratio = 0.3\n"});
+  one_step_agrees<2>({2, "linear", "friction_limit = \"total_absolute\"\ntorque_arm = \"contact_point\"\n"});
 }
 
 /// Every instruction set the build compiled and this CPU runs, the
@@ -155,7 +159,7 @@ TEST(SimdForcePass, EveryCompiledTargetAgrees) {
     ASSERT_STREQ(simd_target_name(), hwy::TargetName(target));
     std::printf("target %s\n", simd_target_name());
     one_step_agrees<3>({3, "power", "friction_limit = \"total\"\n"});
-    one_step_agrees<2>({2, "hertz", ""});
+    one_step_agrees<2>({2, "hertz", "friction_limit = \"total_absolute\"\ntorque_arm = \"contact_point\"\n"});
     ++tested;
   }
   hwy::SetSupportedTargetsForTest(0);
