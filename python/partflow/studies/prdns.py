@@ -45,7 +45,7 @@ RANDOM_POINTS = [(phi, re) for re in (0.01, 20.0) for phi in RANDOM_PHI] + [(0.2
 # Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4): seed 1, Re_m = 20.
 RESOLUTION_POINTS = [(phi, 20.0, dx) for phi in (0.3, 0.4) for dx in (10, 30)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
-SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 16), (100.0, 6, 16), (100.0, 4, 24)]
+SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 12), (100.0, 4, 16), (100.0, 6, 16)]
 
 
 def _count(phi):
@@ -89,8 +89,10 @@ def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS):
 def single_case(re, L, dx, study_dir, runs_dir):
     name = _name_single(re, L, dx)
     phi = math.pi / (6.0 * L ** 3)
-    run = ("end_time = 3.0\nsteady_rate = 1e-3\n" if re < 10 else
-           "end_time = 0.3\nsteady_rate = 1e-3\naverage_from = 0.5\n")  # 0.3 D^2/nu = 30 D/U at Re = 100
+    # Re = 1: the images' Stokes-like flow relaxes on L^2/(4 pi^2 nu), so the largest box needs ~10 D^2/nu;
+    # Re = 100: the drag still swings by 1-2% at 30 D/U (wakes of the images), so 60 D/U, second half averaged.
+    run = ("end_time = 10.0\nsteady_rate = 1e-3\n" if re < 10 else
+           "end_time = 0.6\nsteady_rate = 0\naverage_from = 0.5\n")
     text = (f"# One sphere in a periodic box L = {L} D (phi = pi/(6 (L/D)^3)), Re = {re:g}, D/dx = {dx},\n"
             "# mean flow along (1, 0.8, 0.6), away from the images' wakes (issue 13, rung 6; Schiller &\n"
             "# Naumann 1933; docs/validation/prdns_random.md). Written by `python3 -m partflow.studies.prdns cases`.\n"
@@ -112,7 +114,7 @@ def _cost(kind, p):
         steps = 0.5 * dx ** 2 / 0.15 if re < 1 else (0.3 if re <= 20 else 0.15) * 6 * re / (1 - phi) * dx
         return cells * steps * (REALISATIONS if (phi, re) in RANDOM_POINTS and dx == 20 else 1)
     re, L, dx = p
-    return (L * dx) ** 3 * (3.0 * dx ** 2 / 0.15 if re < 10 else 0.3 * 6 * re * dx)
+    return (L * dx) ** 3 * (10.0 * dx ** 2 / 0.15 if re < 10 else 0.6 * 6 * re * dx)
 
 
 def plan(study_dir, runs_dir):
