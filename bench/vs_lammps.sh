@@ -23,8 +23,8 @@
 # both variants (ARMS), each LAMMPS style is compared with its own; bench/lammps_contact_check.py
 # (run first, a failure stops the benchmark) shows on binary collisions that partflow and each mapped
 # LAMMPS style give the same collision to 1e-12 (pair granular; the dump's 12 digits) and 1e-7
-# (gran/*: their spring is projected without keeping its length). partflow's "contact_point" variant runs
-# the scalar force kernel (the SIMD pass does not implement that arm).
+# (gran/*: their spring is projected without keeping its length). both partflow variants run the
+# SIMD force pass where the CPU has AVX-512 (it implements both arms and the total_absolute cap).
 # Both codes start from their own random configuration in 3D: particles inserted at half size
 # (partflow random-grow; LAMMPS: a random sequential insertion written by the script) and grown to
 # full size while shearing, then sheared to steady state; 2D: partflow's hexagonal lattice in both.
