@@ -43,7 +43,8 @@ REALISATIONS = 5
 # (phi, Re_m) pairs run at D/dx = 20; Re_m = 100 only at phi = 0.2 and 0.4 (cost, see the report).
 RANDOM_POINTS = [(phi, re) for re in (0.01, 20.0) for phi in RANDOM_PHI] + [(0.2, 100.0), (0.4, 100.0)]
 # Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4): seed 1, Re_m = 20.
-RESOLUTION_POINTS = [(phi, 20.0, dx) for phi in (0.3, 0.4) for dx in (10, 30)]
+# The drag's own convergence at the densest point, in the Stokes limit (cheapest): phi = 0.4, D/dx = 10, 30.
+RESOLUTION_POINTS = [(phi, 20.0, dx) for phi in (0.3, 0.4) for dx in (10, 30)] + [(0.4, 0.01, 10), (0.4, 0.01, 30)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
 SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 12), (100.0, 4, 16), (100.0, 6, 16)]
 
