@@ -343,12 +343,13 @@ def figures(random_rows, res_rows, fig_dir):
     made.append(p)
     if res_rows:
         fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-        for phi in sorted({r["phi"] for r in res_rows}):
-            rs = sorted([r for r in res_rows if r["phi"] == phi], key=lambda r: r["cells_per_diameter"])
+        for phi, re in sorted({(r["phi"], r["re_m"]) for r in res_rows}):
+            rs = sorted([r for r in res_rows if r["phi"] == phi and r["re_m"] == re],
+                        key=lambda r: r["cells_per_diameter"])
             h = [1.0 / r["cells_per_diameter"] for r in rs]
-            ax[0].plot(h, [r["kf_W2"] for r in rs], "o-", label=f"phi = {phi:g}")
+            ax[0].plot(h, [r["kf_W2"] for r in rs], "o-", label=f"phi = {phi:g}, Re_m = {re:g}")
             ax[0].axhline(0.5 * rs[0]["slides_kf_W2"], ls=":", color=ax[0].lines[-1].get_color())
-            ax[1].plot(h, [r["F"] for r in rs], "o-", label=f"phi = {phi:g}")
+            ax[1].plot(h, [r["F"] for r in rs], "o-", label=f"phi = {phi:g}, Re_m = {re:g}")
         ax[0].set_xlabel("dx / D")
         ax[0].set_ylabel("k_f / |<W>|^2 (dotted: slides' fit with |W|^2/2)")
         ax[1].set_xlabel("dx / D")
@@ -356,7 +357,7 @@ def figures(random_rows, res_rows, fig_dir):
         for a in ax:
             a.set_xlim(left=0)
             a.legend()
-        fig.suptitle("resolution at Re_m = 20, one assembly per phi (seed 1)")
+        fig.suptitle("resolution, one assembly per point (seed 1)")
         fig.tight_layout()
         p = os.path.join(fig_dir, "resolution.png")
         fig.savefig(p, dpi=110)
@@ -450,8 +451,8 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel)
             w(f"| {r['phi']:g} | {r['re_m']:g} | {r['cells_per_diameter']:.1f} | {r['F']:.4g} | {r['kf_W2']:.3g} | "
               f"{r['b_par']:.3g} | {r['diss_over_pi']:.3g} |")
         w("")
-        for phi in sorted({r["phi"] for r in res_rows}):
-            rs = [r for r in res_rows if r["phi"] == phi]
+        for phi, re in sorted({(r["phi"], r["re_m"]) for r in res_rows}):
+            rs = [r for r in res_rows if r["phi"] == phi and r["re_m"] == re]
             if len(rs) < 2:
                 continue
             dx = [r["cells_per_diameter"] for r in rs]
@@ -461,7 +462,7 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel)
                 txt = f"two finest grids p = 1: {e['p1']:.4g}, p = 2: {e['p2']:.4g}"
                 if "p" in e:
                     txt = f"three grids p = {e['p']:.2f}, limit {e['inf']:.4g}; " + txt
-                w(f"- phi = {phi:g}, {label}: {txt} (finest grid {fine[key]:.4g}, "
+                w(f"- phi = {phi:g}, Re_m = {re:g}, {label}: {txt} (finest grid {fine[key]:.4g}, "
                   f"{_pct(fine[key], e.get('inf', e['p1']))} from the limit).")
         w("")
     w("## Rung 10: implied dissipation length scales")
