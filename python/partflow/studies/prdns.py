@@ -316,16 +316,16 @@ def figures(random_rows, res_rows, fig_dir):
         c = colours[re]
         ax[0].errorbar(phi, [r["F"] for r in rs], yerr=[r["F_se"] for r in rs], fmt="o", color=c,
                        label=f"partflow, Re_m = {re:g}")
-        ax[0].plot(phi, [r["tenneti"] for r in rs], "-", color=c, label=f"Tenneti 2011, Re_m = {re:g}")
+        ax[0].plot(phi, [r["tenneti"] for r in rs], "x-", color=c, label=f"Tenneti 2011, Re_m = {re:g}")
         ax[0].fill_between(phi, [min(r["tenneti"], r["beetstra"], r["hill_koch_ladd"]) for r in rs],
                            [max(r["tenneti"], r["beetstra"], r["hill_koch_ladd"]) for r in rs], color=c, alpha=0.15)
         ax[1].errorbar(phi, [r["kf_W2"] for r in rs], yerr=[r["kf_W2_se"] for r in rs], fmt="o", color=c,
                        label=f"partflow, Re_m = {re:g}")
-        ax[1].plot(phi, [r["slides_kf_W2"] for r in rs], "-", color=c, label="slides, |W|^2")
-        ax[1].plot(phi, [0.5 * r["slides_kf_W2"] for r in rs], ":", color=c, label="slides, |W|^2/2")
+        ax[1].plot(phi, [r["slides_kf_W2"] for r in rs], "x-", color=c, label="slides, |W|^2")
+        ax[1].plot(phi, [0.5 * r["slides_kf_W2"] for r in rs], "+:", color=c, label="slides, |W|^2/2")
         ax[2].errorbar(phi, [r["b_par"] for r in rs], yerr=[r["b_par_se"] for r in rs], fmt="o", color=c,
                        label=f"partflow, Re_m = {re:g}")
-        ax[2].plot(phi, [r["slides_b_par"] for r in rs], "-", color=c, label="slides' fit")
+        ax[2].plot(phi, [r["slides_b_par"] for r in rs], "x-", color=c, label="slides' fit")
     ax[0].set_yscale("log")
     ax[0].set_ylabel("F (normalised drag)")
     ax[1].set_ylabel("k_f / |<W>|^2")
