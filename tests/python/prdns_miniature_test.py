@@ -58,7 +58,7 @@ try:
     study.write_cases(cases, runs)
     files = sorted(os.listdir(cases))
     plan = study.plan(cases, runs)
-    check(len(files) == len(plan) == len(study.RANDOM_POINTS) + len(study.RESOLUTION_POINTS) +
+    check(len(files) == len(plan) == 2 * len(study.RANDOM_POINTS) + len(study.RESOLUTION_POINTS) +
           len(study.SINGLE_SPHERE), f"cases writes every case of the plan ({len(files)} files)")
     named = all(f"--out {runs}/{name}" in command and f"{cases}/{name}.toml" in command
                 for name, _, command, _ in plan)

@@ -42,9 +42,12 @@ RANDOM_RE = (0.01, 20.0, 100.0)
 REALISATIONS = 5
 # (phi, Re_m) pairs run at D/dx = 20; Re_m = 100 only at phi = 0.2 and 0.4 (cost, see the report).
 RANDOM_POINTS = [(phi, re) for re in (0.01, 20.0) for phi in RANDOM_PHI] + [(0.2, 100.0), (0.4, 100.0)]
-# Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4): seed 1, Re_m = 20.
-# The drag's own convergence at the densest point, in the Stokes limit (cheapest): phi = 0.4, D/dx = 10, 30.
-RESOLUTION_POINTS = [(phi, 20.0, dx) for phi in (0.3, 0.4) for dx in (10, 30)] + [(0.4, 0.01, 10), (0.4, 0.01, 30)]
+# Every point also at D/dx = 10 with the same five assemblies (cheap): with D/dx = 20 each realisation
+# gives a Richardson extrapolation in h (the mirror forcing converges at about first order, see the report).
+COARSE_DX = 10
+# Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4), seed 1, Re_m = 20, and
+# the drag's own convergence at the densest point in the Stokes limit: the third grid D/dx = 30 (seed 1).
+RESOLUTION_POINTS = [(0.3, 20.0, 30), (0.4, 20.0, 30), (0.4, 0.01, 30)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
 SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 12), (100.0, 4, 16), (100.0, 6, 16)]
 
@@ -113,7 +116,7 @@ def _cost(kind, p):
         # Stokes: viscous steps 0.15 h^2/nu to 0.5 D^2/nu (an upper bound: most stop earlier); with
         # convection: CFL steps 0.5 h / (3 |W|), |W| = Re_m nu / ((1 - phi) D)
         steps = 0.5 * dx ** 2 / 0.15 if re < 1 else (0.3 if re <= 20 else 0.15) * 6 * re / (1 - phi) * dx
-        return cells * steps * (REALISATIONS if (phi, re) in RANDOM_POINTS and dx == 20 else 1)
+        return cells * steps * (REALISATIONS if (phi, re) in RANDOM_POINTS and dx in (20, COARSE_DX) else 1)
     re, L, dx = p
     return (L * dx) ** 3 * (10.0 * dx ** 2 / 0.15 if re < 10 else 0.6 * 6 * re * dx)
 
@@ -124,6 +127,9 @@ def plan(study_dir, runs_dir):
     for phi, re in RANDOM_POINTS:
         name, text = random_case(phi, re, 20, study_dir, runs_dir)
         out.append((name, text, _cost("random", (phi, re, 20))))
+    for phi, re in RANDOM_POINTS:
+        name, text = random_case(phi, re, COARSE_DX, study_dir, runs_dir)
+        out.append((name, text, _cost("random", (phi, re, COARSE_DX))))
     for phi, re, dx in RESOLUTION_POINTS:
         name, text = random_case(phi, re, dx, study_dir, runs_dir, realisations=1)
         out.append((name, text, _cost("random", (phi, re, dx))))
@@ -162,10 +168,19 @@ def _s(j, path):
     return v["mean"] if isinstance(v, dict) and "mean" in v else v
 
 
+def richardson(fine, coarse, dx_fine, dx_coarse, p=1.0):
+    """Per realisation: F_inf = F_h + (F_h - F_2h) h^p / ((2h)^p - h^p), the first-order (p = 1) limit
+    of the same assembly on two grids (the mirror forcing converges at about first order, report)."""
+    hf, hc = 1.0 / dx_fine, 1.0 / dx_coarse
+    return [f + (f - c) * hf ** p / (hc ** p - hf ** p) for f, c in zip(fine, coarse)]
+
+
 RANDOM_COLUMNS = ["phi", "re_m", "cells_per_diameter", "realisations", "F", "F_se", "tenneti", "beetstra",
                   "hill_koch_ladd", "kf_W2", "kf_W2_se", "slides_kf_W2", "b_par", "b_par_se", "slides_b_par",
                   "b_22", "b_22_se", "b_33", "b_33_se", "diss_over_pi", "diss_over_pi_se", "L_par", "L_par_se",
-                  "L_int", "L_int_se", "l_kolmogorov", "l_taylor", "F_values", "commit"]
+                  "L_int", "L_int_se", "l_kolmogorov", "l_taylor", "F_values", "coarse_cells_per_diameter",
+                  "F_coarse", "F_coarse_se", "F_ext", "F_ext_se", "kf_W2_coarse", "kf_W2_coarse_se", "kf_W2_ext",
+                  "kf_W2_ext_se", "commit"]
 
 
 def read_random(runs_dir):
@@ -190,6 +205,17 @@ def read_random(runs_dir):
             m, se, _ = _q(j, key)
             row[col], row[col + "_se"] = m, se
         row["F_values"] = " ".join(f"{v:.5g}" for v in j["quantities"]["drag"]["values"])
+        coarse = os.path.join(runs_dir, _name_random(phi, re, COARSE_DX), "realisations.json")
+        if os.path.exists(coarse):
+            c = json.load(open(coarse))
+            row["coarse_cells_per_diameter"] = c["derived"]["cells_per_diameter"]
+            for col, key in (("F", "drag"), ("kf_W2", "k_f_over_W2")):
+                row[col + "_coarse"], row[col + "_coarse_se"], _ = _q(c, key)
+                fine_v, coarse_v = j["quantities"][key]["values"], c["quantities"][key]["values"]
+                if len(fine_v) == len(coarse_v) == len(j["seeds"]) and j["seeds"] == c["seeds"]:
+                    ext = richardson(fine_v, coarse_v, row["cells_per_diameter"], row["coarse_cells_per_diameter"])
+                    row[col + "_ext"] = float(np.mean(ext))
+                    row[col + "_ext_se"] = float(np.std(ext, ddof=1) / math.sqrt(len(ext))) if len(ext) > 1 else math.nan
         rows.append(row)
     return rows
 
@@ -209,9 +235,10 @@ def _summary_row(path, phi, re):
 
 def read_resolution(runs_dir):
     rows = []
-    for phi, re, dx in sorted(set(RESOLUTION_POINTS) | {(p, r, 20) for p, r, _ in RESOLUTION_POINTS}):
-        if dx == 20:  # seed 1 of the realisation run
-            path = os.path.join(runs_dir, _name_random(phi, re, 20), "seed_1", "summary.json")
+    grids = {(p, r, d) for p, r, _ in RESOLUTION_POINTS for d in (COARSE_DX, 20)} | set(RESOLUTION_POINTS)
+    for phi, re, dx in sorted(grids):
+        if dx in (COARSE_DX, 20):  # seed 1 of the realisation run
+            path = os.path.join(runs_dir, _name_random(phi, re, dx), "seed_1", "summary.json")
         else:
             path = os.path.join(runs_dir, _name_random(phi, re, dx), "summary.json")
         if os.path.exists(path):
@@ -409,17 +436,23 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel)
     if random_rows:
         w(f"![drag, k_f and b_par against phi]({fig_rel}/random_assemblies.png)")
         w("")
-        w("| phi | Re_m | n | F (+- SE) | per seed | Tenneti 2011 | vs Tenneti | Beetstra 2007 | HKL 2001 | "
-          "within 5% of Tenneti | in the bracket +- 5% |")
-        w("|---|---|---|---|---|---|---|---|---|---|---|")
+        w("| phi | Re_m | n | F, D/dx = 20 (+- SE) | per seed | F, D/dx = 10 | F extrapolated (p = 1) | "
+          "Tenneti 2011 | D/dx = 20 vs Tenneti | extrapolated vs Tenneti | Beetstra 2007 | HKL 2001 | "
+          "D/dx = 20 within 5% of Tenneti | extrapolated in the bracket +- 5% |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
         for r in sorted(random_rows, key=lambda r: (r["re_m"], r["phi"])):
             lo = min(r["tenneti"], r["beetstra"], r["hill_koch_ladd"])
             hi = max(r["tenneti"], r["beetstra"], r["hill_koch_ladd"])
             within = abs(r["F"] / r["tenneti"] - 1) <= 0.05
-            bracket = 0.95 * lo <= r["F"] <= 1.05 * hi
+            ext = _num(r.get("F_ext"))
+            bracket = "" if ext is None else ("yes" if 0.95 * lo <= ext <= 1.05 * hi else "no")
+            coarse = "" if _num(r.get("F_coarse")) is None else _pm(r["F_coarse"], r["F_coarse_se"], 4)
+            ext_txt = "" if ext is None else _pm(ext, r["F_ext_se"], 4)
+            ext_pct = "" if ext is None else _pct(ext, r["tenneti"])
             w(f"| {r['phi']:g} | {r['re_m']:g} | {int(r['realisations'])} | {_pm(r['F'], r['F_se'], 4)} | "
-              f"{r['F_values']} | {r['tenneti']:.4g} | {_pct(r['F'], r['tenneti'])} | {r['beetstra']:.4g} | "
-              f"{r['hill_koch_ladd']:.4g} | {'yes' if within else 'no'} | {'yes' if bracket else 'no'} |")
+              f"{r['F_values']} | {coarse} | {ext_txt} | {r['tenneti']:.4g} | {_pct(r['F'], r['tenneti'])} | "
+              f"{ext_pct} | {r['beetstra']:.4g} | {r['hill_koch_ladd']:.4g} | {'yes' if within else 'no'} | "
+              f"{bracket} |")
         w("")
     w("## Rung 9: gas-phase fluctuations against the slides' fits")
     w("")
@@ -502,6 +535,13 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel)
                   f"({_pct(e1, sn)}), p = 2: {e2:.4g} ({_pct(e2, sn)}).")
         w("")
     return "\n".join(L) + "\n"
+
+
+def _num(v):
+    """A number from a row (None when absent: an empty CSV cell or a missing key)."""
+    if v is None or v == "" or (isinstance(v, float) and math.isnan(v)):
+        return None
+    return float(v)
 
 
 def _rms(v):
