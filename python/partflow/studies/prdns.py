@@ -85,6 +85,8 @@ def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS):
             f"count = {_count(phi)}\nsolid_fraction = {phi:g}\nseed = 1\nmin_gap = 0.05\nrelax = true\n"
             f"[dns.fluid]\nre_m = {re:g}\nconvection = {'false' if re < 1.0 else 'true'}\n"
             f"[dns.grid]\ncells_per_diameter = {dx}\n"
+            # On the coarse grid some dense assemblies with convection diverged at CFL 0.5 (phi = 0.4)
+            + ("[dns.numerics]\ncfl = 0.25\n" if dx <= COARSE_DX and re >= 1.0 else "") +
             f"[dns.run]\n{_run_keys(re)}"
             "[dns.output]\nfields = false\n")
     return name, text
