@@ -107,7 +107,8 @@ endif()
 # Its own library: FFTW (threaded when fftw3_omp is there), OpenMP, HDF5, JSON, toml++; no DEM code.
 add_library(partflow_dns
   src/partflow/dns/operators.cpp src/partflow/dns/spheres.cpp src/partflow/dns/solver.cpp
-  src/partflow/dns/statistics.cpp src/partflow/dns/config.cpp src/partflow/dns/run.cpp)
+  src/partflow/dns/statistics.cpp src/partflow/dns/config.cpp src/partflow/dns/run.cpp
+  src/partflow/dns/parallel.cpp)
 target_include_directories(partflow_dns PUBLIC src ${TOMLPP_INCLUDE} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(partflow_dns PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} PkgConfig::FFTW3)
 target_compile_options(partflow_dns PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math)
@@ -117,5 +118,18 @@ if(FFTW3_OMP_LIBRARY)
   target_link_libraries(partflow_dns PUBLIC ${FFTW3_OMP_LIBRARY})
   target_compile_definitions(partflow_dns PRIVATE PARTFLOW_FFTW_THREADS=1)
 endif()
+# MPI slab decomposition of the DNS (docs/dns.md, "MPI"): built when MPI and fftw3_mpi (Debian's
+# libfftw3-mpi-dev) are found; otherwise the serial solver alone, unchanged.
+find_library(FFTW3_MPI_LIBRARY fftw3_mpi)
+find_path(FFTW3_MPI_INCLUDE fftw3-mpi.h)
+if(PARTFLOW_MPI AND MPI_C_FOUND AND FFTW3_MPI_LIBRARY AND FFTW3_MPI_INCLUDE)
+  set(PARTFLOW_DNS_MPI ON)
+  target_link_libraries(partflow_dns PUBLIC ${FFTW3_MPI_LIBRARY} MPI::MPI_C)
+  target_include_directories(partflow_dns PRIVATE ${FFTW3_MPI_INCLUDE})
+  target_compile_definitions(partflow_dns PRIVATE PARTFLOW_DNS_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+else()
+  set(PARTFLOW_DNS_MPI OFF)
+endif()
+message(STATUS "partflow dns: MPI slab decomposition ${PARTFLOW_DNS_MPI}")
 target_sources(partflow PRIVATE src/partflow/cli/dns_command.cpp src/partflow/cli/dns_assembly.cpp)
 target_link_libraries(partflow PRIVATE partflow_dns)

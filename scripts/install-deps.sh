@@ -10,6 +10,7 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib
   libopenmpi-dev openmpi-bin python3-scipy
   libhwy-dev
+  libfftw3-mpi-dev
 )
 missing=()
 for p in "${packages[@]}"; do

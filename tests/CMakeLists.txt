@@ -60,3 +60,23 @@ foreach(_group readme help examples)
                    ${PROJECT_SOURCE_DIR} ${_group} $<BOOL:${PARTFLOW_MPI}>)
   set_tests_properties(commands.${_group} PROPERTIES LABELS commands TIMEOUT 300)
 endforeach()
+
+# The MPI slab decomposition of the DNS (docs/dns.md, "MPI"): 1 rank against 2 ranks, run under mpirun
+# (as root on CI: Open MPI's two variables allow it; --oversubscribe: 2 ranks on any core count).
+find_library(FFTW3_MPI_LIBRARY fftw3_mpi)
+if(PARTFLOW_MPI AND MPI_C_FOUND AND FFTW3_MPI_LIBRARY)
+  add_executable(partflow_dns_mpi_tests unit/dns/mpi_dnsmpitest.cpp)
+  target_link_libraries(partflow_dns_mpi_tests PRIVATE partflow_dns GTest::gtest)
+  set(_dns_mpi_env OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  add_test(NAME dns_mpi.one_vs_two_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:partflow_dns_mpi_tests>)
+  # The command line refuses slabs thinner than the ghost width (8 planes on 2 ranks) with exit 2,
+  # before it writes anything.
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dns_mpi_thin.toml "[dns.particles]\narrangement = \"none\"\n[dns.grid]\ncells = 8\n")
+  add_test(NAME dns_mpi.cli_refuses_thin_slabs
+           COMMAND sh -c "out=$(\"$0\" --oversubscribe -np 2 \"$1\" dns \"$2\" --out \"$3\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && [ ! -e \"$3\" ] && echo \"$out\" | grep -q 'cannot be split into z-slabs over 2 MPI ranks'"
+                   ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:partflow> ${CMAKE_CURRENT_BINARY_DIR}/dns_mpi_thin.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/dns_mpi_thin_out)
+  set_tests_properties(dns_mpi.one_vs_two_ranks dns_mpi.cli_refuses_thin_slabs
+                       PROPERTIES LABELS dns TIMEOUT 300 ENVIRONMENT "${_dns_mpi_env}")
+endif()

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 #include "partflow/cli/dns_assembly.hpp"
+#include "partflow/dns/parallel.hpp"
 #include "partflow/dns/run.hpp"
 
 namespace partflow {
@@ -50,6 +52,8 @@ constexpr const char* dns_help =
     "Tenneti 2011, Beetstra 2007 and Hill-Koch-Ladd 2001 and the slides' k_f and b_11 fits):\n"
     "  partflow dns examples/dns/random_phi02_re20.toml --realisations 5 --out r20\n"
     "SIGINT/SIGTERM checkpoint and stop (exit 3); `partflow dns --resume DIR` continues\n"
+    "MPI (built with MPI and fftw3_mpi): `mpirun -np 2 partflow dns CASE.toml --out DIR` splits the grid\n"
+    "into z-slabs (FFTW-MPI's split); rank 0 prints and writes (docs/dns.md, MPI).\n"
     "(with --realisations: the same command again continues).\n"
     "Exit codes: 0 done, 1 failed while running, 2 bad input (nothing was run), 3 stopped early (resumable).";
 
@@ -121,7 +125,13 @@ DnsCommand add_dns_command(CLI::App& app) {
 
 int DnsCommand::run() const {
   namespace fs = std::filesystem;
+  // MPI only under mpirun (a plain run stays serial, the same bits as without MPI).
+  const dns::MpiSession mpi;
+  const dns::Communicator comm = dns::Communicator::world();
   DnsCommandOptions o = *options;
+  if (!comm.root()) o.quiet = true;  // only rank 0 prints
+  std::ostringstream quiet_rank;  // the other ranks' messages (rank 0 prints them)
+  std::ostream& err = comm.root() ? std::cerr : quiet_rank;
   const bool resume = !o.resume_dir.empty();
   if (resume) o.out_dir = o.resume_dir;
   dns::DnsConfig cfg;
@@ -139,7 +149,7 @@ int DnsCommand::run() const {
                                   : dns::load_dns_config_file(o.config_path);
     }
   } catch (const dns::DnsConfigError& e) {
-    std::cerr << "partflow dns: error: " << e.what() << "\n";
+    err << "partflow dns: error: " << e.what() << "\n";
     return 2;
   }
   // dns.particles.file and dns.particles.relax need io/ and sim/ (cli/dns_assembly); checked here,
@@ -153,8 +163,12 @@ int DnsCommand::run() const {
         throw dns::DnsConfigError(cfg.source +
                                   ": dns.grid.cells_per_diameter = " + std::to_string(cfg.cells_per_diameter) +
                                   " gives only " + std::to_string(cs.grid.n[a]) + " cells across the box (at least 4)");
+    dns::decompose(cs.grid, comm);  // the slabs, checked before anything is written
   } catch (const dns::DnsConfigError& e) {
-    std::cerr << "partflow dns: error: " << e.what() << "\n";
+    err << "partflow dns: error: " << e.what() << "\n";
+    return 2;
+  } catch (const dns::DecompositionError& e) {
+    err << "partflow dns: error: " << cfg.source << ": " << e.what() << "\n";
     return 2;
   }
   if (o.realisations != 0) {
@@ -166,19 +180,19 @@ int DnsCommand::run() const {
     else if (cfg.arrangement != dns::Arrangement::random)
       why = "needs dns.particles.arrangement = \"random\" (other arrangements have one realisation)";
     if (!why.empty()) {
-      std::cerr << "partflow dns: error: --realisations " << why << "\n";
+      err << "partflow dns: error: --realisations " << why << "\n";
       return 2;
     }
   }
   if (!resume && !o.force && o.realisations == 0 && fs::exists(fs::path(o.out_dir) / "summary.json")) {
-    std::cerr << "partflow dns: error: --out " << o.out_dir
+    err << "partflow dns: error: --out " << o.out_dir
               << ": the directory already holds a summary.json; choose another --out or pass --force\n";
     return 2;
   }
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec || !fs::is_directory(o.out_dir)) {
-    std::cerr << "partflow dns: error: --out " << o.out_dir << ": cannot create the directory\n";
+    err << "partflow dns: error: --out " << o.out_dir << ": cannot create the directory\n";
     return 2;
   }
 #ifdef _OPENMP
@@ -192,6 +206,8 @@ int DnsCommand::run() const {
         stderr, "partflow dns: %s -> %s\n  grid %d^3, D/dx = %.3g, %zu sphere(s), phi = %.4g, Re_m = %.4g, %s\n",
         cfg.source.c_str(), o.out_dir.c_str(), cs.grid.n[0], cfg.diameter / cs.grid.h, cs.spheres.centres.size(),
         cs.solid_fraction, cfg.re_m, cfg.convection ? "Navier-Stokes" : "Stokes (no convection)");
+  if (!o.quiet && comm.parallel())
+    std::fprintf(stderr, "  %d MPI ranks: z-slabs of the %d planes (rank 0 writes)\n", comm.size(), cs.grid.n[2]);
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   dns::DnsProgress progress = [&](std::int64_t steps, double t, double t_end, double drag) {
@@ -210,17 +226,23 @@ int DnsCommand::run() const {
     control.interrupted = &dns_interrupted;
     control.stop_at_step = o.stop_at_step;
     control.resume = resume;
-    if (o.realisations > 0)
-      return report_realisations(dns::run_realisations(cfg, o.out_dir, o.realisations, progress, control), o.out_dir,
-                                 o.quiet);
+    control.comm = comm;
+    if (o.realisations > 0) {
+      const nlohmann::json r = dns::run_realisations(cfg, o.out_dir, o.realisations, progress, control);
+      if (!comm.root()) return r["complete"].get<bool>() ? 0 : 3;
+      return report_realisations(r, o.out_dir, o.quiet);
+    }
     s = dns::run_dns(cfg, o.out_dir, progress, control);
   } catch (const dns::DnsConfigError& e) {
-    std::cerr << "\npartflow dns: error: " << e.what() << "\n";
+    err << "\npartflow dns: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "\npartflow dns: run failed: " << e.what() << "\n";
+    std::cerr << "\npartflow dns: run failed" << (comm.parallel() ? " on rank " + std::to_string(comm.rank()) : "")
+              << ": " << e.what() << "\n";
+    if (comm.parallel()) comm.abort(1);  // the other ranks may be waiting in a collective
     return 1;
   }
+  if (!comm.root()) return s["complete"].get<bool>() ? 0 : 3;
   if (!o.quiet) std::fprintf(stderr, "\n");
   if (!s["complete"].get<bool>()) {
     std::fprintf(stderr,

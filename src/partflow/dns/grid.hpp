@@ -25,18 +25,52 @@ namespace partflow::dns {
 using Field = std::vector<double>;
 
 struct Grid {
-  std::array<int, 3> n{16, 16, 16};  // cells per direction
+  std::array<int, 3> n{16, 16, 16};  // cells per direction (of the whole box)
   double h = 1.0;                    // cell size (uniform, all directions)
+  // Slab of a z-decomposition over MPI ranks (parallel.hpp): this rank owns the global planes
+  // k0 .. k0 + planes - 1 and stores `ghost` copies of its neighbours' planes on either side.
+  // Serial (the default): planes = 0 means all n[2], ghost = 0, and every field is the whole box.
+  int k0 = 0;
+  int planes = 0;
+  int ghost = 0;
 
+  /// Cells of the whole box (the normalisation of every volume mean).
   std::size_t cells() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
   double length(int axis) const { return n[axis] * h; }
   double volume() const { return cells() * h * h * h; }
+  bool distributed() const { return ghost > 0; }
+  int owned_planes() const { return planes > 0 ? planes : n[2]; }
+  /// The owned global z-planes: k_begin() <= k < k_end().
+  int k_begin() const { return k0; }
+  int k_end() const { return k0 + owned_planes(); }
+  bool owns_plane(int k) const { return k >= k_begin() && k < k_end(); }
+  std::size_t plane_size() const { return static_cast<std::size_t>(n[0]) * n[1]; }
+  /// Values stored per field on this rank: owned planes and ghosts (serial: cells()).
+  std::size_t storage() const { return plane_size() * static_cast<std::size_t>(owned_planes() + 2 * ghost); }
+  /// The owned part of a field as a range of storage indices (serial: all of it).
+  std::size_t owned_begin() const { return plane_size() * static_cast<std::size_t>(ghost); }
+  std::size_t owned_end() const { return owned_begin() + plane_size() * static_cast<std::size_t>(owned_planes()); }
+  /// Storage index of cell (i, j, k), k a global plane in [0, n[2]) that this rank stores (owned or
+  /// ghost; a ghost below plane 0 is the periodic image n[2] - 1, ...). Serial: i + nx (j + ny k).
   std::size_t index(int i, int j, int k) const {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * k);
+    std::size_t kk = static_cast<std::size_t>(k);
+    if (ghost > 0) {
+      int d = k - k0 + ghost;
+      if (d < 0) d += n[2];
+      if (d >= n[2]) d -= n[2];
+      kk = static_cast<std::size_t>(d);
+    }
+    return static_cast<std::size_t>(i) + static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * kk);
+  }
+  /// Whether global plane k (periodic) is stored here, owned or ghost.
+  bool stores_plane(int k) const {
+    if (ghost == 0) return true;
+    int d = ((k - k0 + ghost) % n[2] + n[2]) % n[2];
+    return d < owned_planes() + 2 * ghost;
   }
   /// Periodic wrap of an index that is at most one box away.
   static int wrap(int i, int n) { return i < 0 ? i + n : (i >= n ? i - n : i); }
-  Field field(double value = 0.0) const { return Field(cells(), value); }
+  Field field(double value = 0.0) const { return Field(storage(), value); }
   /// Position of the node of staggered component c (0..2), or of the cell
   /// centre for c = 3 (pressure).
   std::array<double, 3> position(int c, int i, int j, int k) const {

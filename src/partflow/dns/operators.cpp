@@ -1,6 +1,11 @@
 #include "partflow/dns/operators.hpp"
 
 #include <fftw3.h>
+#ifdef PARTFLOW_DNS_MPI
+#include <fftw3-mpi.h>
+
+#include "partflow/dns/parallel_mpi.hpp"
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -39,14 +44,14 @@ inline Row row(const Grid& g, int j, int k) {
 template <class F>
 void for_each_row(const Grid& g, F&& f) {
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < g.n[2]; ++k)
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j) f(row(g, j, k));
 }
 
 template <class F>
 void for_each_cell(const Grid& g, F&& f) {
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < g.n[2]; ++k)
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) f(i, j, k, g.index(i, j, k));
 }
@@ -54,7 +59,7 @@ void for_each_cell(const Grid& g, F&& f) {
 }  // namespace
 
 void divergence(const Grid& g, const Velocity& u, Field& out) {
-  out.resize(g.cells());
+  out.resize(g.storage());
   const double inv_h = 1.0 / g.h;
   const int nx = g.n[0];
   const Field &ux = u.c[0], &uy = u.c[1], &uz = u.c[2];
@@ -70,14 +75,14 @@ void divergence(const Grid& g, const Velocity& u, Field& out) {
 void gradient(const Grid& g, const Field& p, Velocity& out) {
   const Shifter s{g};
   const double inv_h = 1.0 / g.h;
-  for (int c = 0; c < 3; ++c) out.c[c].resize(g.cells());
+  for (int c = 0; c < 3; ++c) out.c[c].resize(g.storage());
   for_each_cell(g, [&](int i, int j, int k, std::size_t n) {
     for (int c = 0; c < 3; ++c) out.c[c][n] = (p[n] - p[s.along(i, j, k, c, -1)]) * inv_h;
   });
 }
 
 void laplacian(const Grid& g, const Field& f, Field& out) {
-  out.resize(g.cells());
+  out.resize(g.storage());
   const double inv_h2 = 1.0 / (g.h * g.h);
   const int nx = g.n[0];
   for_each_row(g, [&](const Row& r) {
@@ -93,7 +98,7 @@ void laplacian(const Grid& g, const Field& f, Field& out) {
 void convection(const Grid& g, const Velocity& vel, Velocity& out) {
   const double q = 0.25 / g.h;  // two interpolations (1/2 each) and the difference (1/h)
   const int nx = g.n[0];
-  for (int c = 0; c < 3; ++c) out.c[c].resize(g.cells());
+  for (int c = 0; c < 3; ++c) out.c[c].resize(g.storage());
   const Field &u = vel.c[0], &v = vel.c[1], &w = vel.c[2];
   Field &nu_ = out.c[0], &nv = out.c[1], &nw = out.c[2];
   // Momentum c at its face node n. Through the control volume's faces normal
@@ -103,7 +108,7 @@ void convection(const Grid& g, const Velocity& vel, Velocity& out) {
   // N_c[n] = sum_d (flux(n) - flux(n - e_d)) / h, written out per component with
   // the neighbouring rows of the grid (y and z shifts) looked up once per row.
 #pragma omp parallel for schedule(static)
-  for (int k = 0; k < g.n[2]; ++k)
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j) {
       const int jp = Grid::wrap(j + 1, g.n[1]), jm = Grid::wrap(j - 1, g.n[1]);
       const int kp = Grid::wrap(k + 1, g.n[2]), km = Grid::wrap(k - 1, g.n[2]);
@@ -141,14 +146,14 @@ void convection(const Grid& g, const Velocity& vel, Velocity& out) {
 double max_abs_divergence(const Grid& g, const Velocity& u, Field& scratch) {
   divergence(g, u, scratch);
   double m = 0.0;
-  for (double d : scratch) m = std::max(m, std::abs(d));
+  for (std::size_t n = g.owned_begin(); n < g.owned_end(); ++n) m = std::max(m, std::abs(scratch[n]));
   return m;
 }
 
 double kinetic_energy(const Grid& g, const Velocity& u) {
   double e = 0.0;
   for (int c = 0; c < 3; ++c)
-    for (double v : u.c[c]) e += v * v;
+    for (std::size_t n = g.owned_begin(); n < g.owned_end(); ++n) e += u.c[c][n] * u.c[c][n];
   return 0.5 * e * g.h * g.h * g.h;
 }
 
@@ -158,6 +163,11 @@ struct PoissonSolver::Plans {
   double* real = nullptr;
   fftw_complex* spectrum = nullptr;
   fftw_plan forward = nullptr, backward = nullptr;
+  // Distributed (FFTW-MPI): the real slab is padded, local_n0 x ny x 2 (nx/2 + 1) (FFTW manual 6.5),
+  // and the spectrum is transposed, local_n1 x nz x (nx/2 + 1) with j = local_1_start + j_local
+  // (FFTW_MPI_TRANSPOSED_OUT / _IN: one all-to-all less per transform pair).
+  bool distributed = false;
+  std::size_t padded_row = 0;
   ~Plans() {
     if (forward) fftw_destroy_plan(forward);
     if (backward) fftw_destroy_plan(backward);
@@ -172,22 +182,123 @@ std::mutex& planner_mutex() {
   static std::mutex m;
   return m;
 }
+/// FFTW's threads (fftw3_omp) once, before fftw_mpi_init (FFTW manual 6.11); call under the lock.
+void fftw_threads_setup() {
+#ifdef PARTFLOW_FFTW_THREADS
+  static const bool threads_ready = fftw_init_threads() != 0;
+  if (threads_ready) {
+#ifdef _OPENMP
+    fftw_plan_with_nthreads(omp_get_max_threads());
+#endif
+  }
+#endif
+}
+#ifdef PARTFLOW_DNS_MPI
+void fftw_mpi_setup() {
+  fftw_threads_setup();
+  static const bool mpi_ready = (fftw_mpi_init(), true);
+  (void)mpi_ready;
+}
+#endif
+
+/// Eigenvalue of the 7-point Laplacian for mode (i, j, k): -(4/h^2) sum_d sin^2(pi k_d / n_d).
+double laplacian_eigenvalue(const Grid& g, std::size_t i, int j, int k) {
+  const double pi = std::numbers::pi;
+  const double sx = std::sin(pi * static_cast<double>(i) / g.n[0]);
+  const double sy = std::sin(pi * j / g.n[1]);
+  const double sz = std::sin(pi * k / g.n[2]);
+  return -(4.0 / (g.h * g.h)) * (sx * sx + sy * sy + sz * sz);
+}
 }  // namespace
 
-PoissonSolver::PoissonSolver(const Grid& g) : grid_(g), plans_(std::make_unique<Plans>()) {
+Grid decompose(const Grid& global, const Communicator& comm) {
+  if (!comm.parallel()) return global;
+#ifdef PARTFLOW_DNS_MPI
+  const int nx = global.n[0], ny = global.n[1], nz = global.n[2];
+  ptrdiff_t n0 = 0, s0 = 0, n1 = 0, s1 = 0;
+  {
+    std::lock_guard lock(planner_mutex());
+    fftw_mpi_setup();
+    fftw_mpi_local_size_3d_transposed(nz, ny, nx / 2 + 1, mpi_comm(comm), &n0, &s0, &n1, &s1);
+  }
+  const std::vector<long> planes = comm.all_gather(static_cast<long>(n0));
+  const auto fits = [nz](long p) { return p >= ghost_planes && nz - p >= 2 * ghost_planes; };
+  for (std::size_t r = 0; r < planes.size(); ++r) {
+    if (fits(planes[r])) continue;
+    // The rank counts this nz allows under FFTW's split (blocks of ceil(nz / ranks) planes).
+    std::string allowed;
+    for (int p = 2; p <= nz; ++p) {
+      const int block = (nz + p - 1) / p;
+      bool ok = true;
+      for (int q = 0; q < p; ++q) ok = ok && fits(std::min(block, std::max(0, nz - q * block)));
+      if (ok) allowed += (allowed.empty() ? "" : ", ") + std::to_string(p);
+    }
+    throw DecompositionError(
+        "the " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz) +
+        " grid cannot be split into z-slabs over " + std::to_string(comm.size()) +
+        " MPI ranks: FFTW-MPI's split (blocks of ceil(nz / ranks) planes) gives rank " + std::to_string(r) + " " +
+        std::to_string(planes[r]) + " planes; every rank needs at least " + std::to_string(ghost_planes) +
+        " (the ghost width: the immersed boundary's mirror stencils reach 3 planes) and the other ranks at least " +
+        std::to_string(2 * ghost_planes) + " together; allowed for nz = " + std::to_string(nz) + ": " +
+        (allowed.empty() ? std::string("1 rank only") : allowed + " ranks (or 1)") +
+        "; or change dns.grid.cells_per_diameter");
+  }
+  Grid slab = global;
+  slab.k0 = static_cast<int>(s0);
+  slab.planes = static_cast<int>(n0);
+  slab.ghost = ghost_planes;
+  return slab;
+#else
+  throw DecompositionError("this build has no MPI path (MPI and fftw3_mpi were not found by CMake)");
+#endif
+}
+
+PoissonSolver::PoissonSolver(const Grid& g, const Communicator& comm)
+    : grid_(g), comm_(comm), plans_(std::make_unique<Plans>()) {
   const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
   const std::size_t nxc = static_cast<std::size_t>(nx / 2 + 1);
+  const double norm = 1.0 / static_cast<double>(g.cells());
+  if (g.distributed()) {
+#ifdef PARTFLOW_DNS_MPI
+    ptrdiff_t n0 = 0, s0 = 0, n1 = 0, s1 = 0;
+    {
+      std::lock_guard lock(planner_mutex());
+      fftw_mpi_setup();
+      const MPI_Comm c = mpi_comm(comm);
+      const ptrdiff_t alloc = fftw_mpi_local_size_3d_transposed(nz, ny, nx / 2 + 1, c, &n0, &s0, &n1, &s1);
+      if (n0 != g.owned_planes() || s0 != g.k_begin())
+        throw std::logic_error("PoissonSolver: the slab is not FFTW-MPI's (decompose())");
+      plans_->distributed = true;
+      plans_->padded_row = 2 * nxc;
+      plans_->real = fftw_alloc_real(static_cast<std::size_t>(2 * alloc));
+      plans_->spectrum = fftw_alloc_complex(static_cast<std::size_t>(alloc));
+      plans_->forward = fftw_mpi_plan_dft_r2c_3d(nz, ny, nx, plans_->real, plans_->spectrum, c,
+                                                 FFTW_ESTIMATE | FFTW_MPI_TRANSPOSED_OUT);
+      plans_->backward = fftw_mpi_plan_dft_c2r_3d(nz, ny, nx, plans_->spectrum, plans_->real, c,
+                                                  FFTW_ESTIMATE | FFTW_MPI_TRANSPOSED_IN);
+    }
+    if (!plans_->forward || !plans_->backward) throw std::runtime_error("FFTW-MPI could not plan the Poisson transforms");
+    // Local modes in the transposed layout: m = i + nxc (k + nz j_local).
+    const std::size_t modes = nxc * static_cast<std::size_t>(nz) * static_cast<std::size_t>(n1);
+    inverse_eigenvalue_.assign(modes, 0.0);
+    eigenvalue_.assign(modes, 0.0);
+    for (ptrdiff_t jl = 0; jl < n1; ++jl)
+      for (int k = 0; k < nz; ++k)
+        for (std::size_t i = 0; i < nxc; ++i) {
+          const double lambda = laplacian_eigenvalue(g, i, static_cast<int>(s1 + jl), k);
+          const std::size_t m = i + nxc * (k + static_cast<std::size_t>(nz) * jl);
+          inverse_eigenvalue_[m] = (std::abs(lambda) > 1e-14 * 4.0 / (g.h * g.h)) ? norm / lambda : 0.0;
+          eigenvalue_[m] = lambda;
+        }
+    return;
+#else
+    throw std::logic_error("PoissonSolver: a distributed grid in a build without MPI");
+#endif
+  }
   const std::size_t modes = nxc * ny * nz;
   {
     std::lock_guard lock(planner_mutex());
-#ifdef PARTFLOW_FFTW_THREADS
-    static const bool threads_ready = fftw_init_threads() != 0;
-    if (threads_ready) {
-#ifdef _OPENMP
-      fftw_plan_with_nthreads(omp_get_max_threads());
-#endif
-    }
-#endif
+    fftw_threads_setup();
     plans_->real = fftw_alloc_real(g.cells());
     plans_->spectrum = fftw_alloc_complex(modes);
     // FFTW is row-major: the last dimension varies fastest, so (nz, ny, nx).
@@ -197,16 +308,11 @@ PoissonSolver::PoissonSolver(const Grid& g) : grid_(g), plans_(std::make_unique<
   if (!plans_->forward || !plans_->backward) throw std::runtime_error("FFTW could not plan the Poisson transforms");
   inverse_eigenvalue_.assign(modes, 0.0);
   eigenvalue_.assign(modes, 0.0);
-  const double pi = std::numbers::pi;
   const double scale = 4.0 / (g.h * g.h);
-  const double norm = 1.0 / static_cast<double>(g.cells());
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (std::size_t i = 0; i < nxc; ++i) {
-        const double sx = std::sin(pi * static_cast<double>(i) / nx);
-        const double sy = std::sin(pi * j / ny);
-        const double sz = std::sin(pi * k / nz);
-        const double lambda = -scale * (sx * sx + sy * sy + sz * sz);
+        const double lambda = laplacian_eigenvalue(g, i, j, k);
         const std::size_t m = i + nxc * (j + static_cast<std::size_t>(ny) * k);
         inverse_eigenvalue_[m] = (std::abs(lambda) > 1e-14 * scale) ? norm / lambda : 0.0;
         eigenvalue_[m] = lambda;
@@ -215,8 +321,31 @@ PoissonSolver::PoissonSolver(const Grid& g) : grid_(g), plans_(std::make_unique<
 
 PoissonSolver::~PoissonSolver() = default;
 
+void PoissonSolver::load(const Field& rhs) {
+  if (!plans_->distributed) {
+    std::copy(rhs.begin(), rhs.begin() + static_cast<std::ptrdiff_t>(grid_.cells()), plans_->real);
+    return;
+  }
+  // Owned planes into the padded rows of FFTW-MPI's real slab.
+  const std::size_t nx = static_cast<std::size_t>(grid_.n[0]), rows = grid_.plane_size() / nx * grid_.owned_planes();
+  const double* src = rhs.data() + grid_.owned_begin();
+  for (std::size_t r = 0; r < rows; ++r) std::copy(src + r * nx, src + (r + 1) * nx, plans_->real + r * plans_->padded_row);
+}
+
+void PoissonSolver::store(Field& rhs) const {
+  if (!plans_->distributed) {
+    std::copy(plans_->real, plans_->real + grid_.cells(), rhs.begin());
+    return;
+  }
+  const std::size_t nx = static_cast<std::size_t>(grid_.n[0]), rows = grid_.plane_size() / nx * grid_.owned_planes();
+  double* dst = rhs.data() + grid_.owned_begin();
+  for (std::size_t r = 0; r < rows; ++r)
+    std::copy(plans_->real + r * plans_->padded_row, plans_->real + r * plans_->padded_row + nx, dst + r * nx);
+  comm_.exchange(grid_, rhs);
+}
+
 void PoissonSolver::solve(Field& rhs) {
-  std::copy(rhs.begin(), rhs.end(), plans_->real);
+  load(rhs);
   fftw_execute(plans_->forward);
   const std::size_t modes = inverse_eigenvalue_.size();
   fftw_complex* s = plans_->spectrum;
@@ -225,11 +354,11 @@ void PoissonSolver::solve(Field& rhs) {
     s[m][1] *= inverse_eigenvalue_[m];
   }
   fftw_execute(plans_->backward);
-  std::copy(plans_->real, plans_->real + rhs.size(), rhs.begin());
+  store(rhs);
 }
 
 void PoissonSolver::helmholtz(Field& rhs, double c) {
-  std::copy(rhs.begin(), rhs.end(), plans_->real);
+  load(rhs);
   fftw_execute(plans_->forward);
   const std::size_t modes = eigenvalue_.size();
   const double norm = 1.0 / static_cast<double>(grid_.cells());
@@ -240,7 +369,7 @@ void PoissonSolver::helmholtz(Field& rhs, double c) {
     s[m][1] *= f;
   }
   fftw_execute(plans_->backward);
-  std::copy(plans_->real, plans_->real + rhs.size(), rhs.begin());
+  store(rhs);
 }
 
 void project(const Grid& g, PoissonSolver& poisson, Velocity& u, Field& phi, double scale) {

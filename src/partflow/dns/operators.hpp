@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "partflow/dns/grid.hpp"
+#include "partflow/dns/parallel.hpp"
 
 namespace partflow::dns {
 
@@ -21,7 +22,10 @@ void gradient(const Grid& g, const Field& p, Velocity& out);
 void laplacian(const Grid& g, const Field& f, Field& out);
 /// Convective term N_c = sum_d d/dx_d (u_d u_c) in divergence form (Morinishi 1998 eq 31, second order).
 void convection(const Grid& g, const Velocity& u, Velocity& out);
-/// Largest |divergence| over the cells.
+// Every operator computes the cells this rank owns (grid.hpp: all of them in serial) and reads
+// the ghost planes of its input, which the caller refreshes (Communicator::exchange) before.
+
+/// Largest |divergence| over the (owned) cells.
 double max_abs_divergence(const Grid& g, const Velocity& u, Field& scratch);
 /// Discrete kinetic energy (1/2) sum_c sum_n u_c^2 h^3.
 double kinetic_energy(const Grid& g, const Velocity& u);
@@ -31,9 +35,11 @@ double kinetic_energy(const Grid& g, const Velocity& u);
 /// eigenvalues -(4/h^2) sum_d sin^2(pi k_d / n_d) (e.g. Schumann & Sweet 1988),
 /// so phi_hat = rhs_hat / lambda, with the mean (k = 0) set to zero. The rhs
 /// must have zero mean (a periodic Poisson problem has no other solution).
+/// On a slab grid (parallel.hpp) the transform is FFTW-MPI's r2c/c2r over `comm` with the
+/// transposed spectrum; the result's ghost planes are refreshed before it returns.
 class PoissonSolver {
  public:
-  explicit PoissonSolver(const Grid& g);
+  explicit PoissonSolver(const Grid& g, const Communicator& comm = Communicator());
   ~PoissonSolver();
   PoissonSolver(const PoissonSolver&) = delete;
   PoissonSolver& operator=(const PoissonSolver&) = delete;
@@ -46,8 +52,11 @@ class PoissonSolver {
   void helmholtz(Field& rhs, double c);
 
  private:
+  void load(const Field& rhs);
+  void store(Field& rhs) const;
   struct Plans;
   Grid grid_;
+  Communicator comm_;
   std::unique_ptr<Plans> plans_;
   Field inverse_eigenvalue_;  // 1 / lambda per complex mode, 0 for the mean; includes the 1/N of FFTW
   Field eigenvalue_;          // lambda per complex mode

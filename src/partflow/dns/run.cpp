@@ -256,9 +256,10 @@ std::string checkpoint_json(const std::string& dir) {
   return (std::filesystem::path(dir) / "checkpoint.json").string();
 }
 
-void write_fields(const Solver& s, const std::string& h5_path, const std::string& xdmf_path) {
-  const Grid& g = s.grid();
-  const auto& u = s.velocity();
+namespace {
+/// write_fields on the whole box (serial grid g).
+void write_whole_fields(const Grid& g, const SphereAssembly& spheres, const Velocity& u, const Field& pressure,
+                        const std::string& h5_path, const std::string& xdmf_path) {
   const std::size_t n = g.cells();
   std::vector<double> vel(3 * n), fluid(n, 1.0);
   for (int k = 0; k < g.n[2]; ++k)
@@ -269,9 +270,9 @@ void write_fields(const Solver& s, const std::string& h5_path, const std::string
         vel[3 * c + 1] = 0.5 * (u.c[1][c] + u.c[1][g.index(i, Grid::wrap(j + 1, g.n[1]), k)]);
         vel[3 * c + 2] = 0.5 * (u.c[2][c] + u.c[2][g.index(i, j, Grid::wrap(k + 1, g.n[2]))]);
         const auto x = g.position(3, i, j, k);
-        for (std::size_t p = 0; p < s.spheres().centres.size(); ++p) {
-          const auto d = s.spheres().displacement(x, p);
-          if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < s.spheres().radius() * s.spheres().radius()) fluid[c] = 0.0;
+        for (std::size_t p = 0; p < spheres.centres.size(); ++p) {
+          const auto d = spheres.displacement(x, p);
+          if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < spheres.radius() * spheres.radius()) fluid[c] = 0.0;
         }
       }
   const hid_t file = H5Fcreate(h5_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -279,7 +280,7 @@ void write_fields(const Solver& s, const std::string& h5_path, const std::string
   const std::vector<hsize_t> dims{static_cast<hsize_t>(g.n[2]), static_cast<hsize_t>(g.n[1]),
                                   static_cast<hsize_t>(g.n[0])};
   write_dataset(file, "velocity", vel, {dims[0], dims[1], dims[2], 3});
-  write_dataset(file, "pressure", s.pressure(), dims);
+  write_dataset(file, "pressure", pressure, dims);
   write_dataset(file, "fluid", fluid, dims);
   H5Fclose(file);
   const std::string h5 = std::filesystem::path(h5_path).filename().string();
@@ -299,6 +300,20 @@ void write_fields(const Solver& s, const std::string& h5_path, const std::string
       << "</DataItem>\n</Attribute>\n";
   x << "</Grid>\n</Domain>\n</Xdmf>\n";
 }
+}  // namespace
+
+void write_fields(const Solver& s, const std::string& h5_path, const std::string& xdmf_path) {
+  const Grid& g = s.grid();
+  if (!g.distributed()) {
+    write_whole_fields(g, s.spheres(), s.velocity(), s.pressure(), h5_path, xdmf_path);
+    return;
+  }
+  // Debian's HDF5 is serial: the fields are gathered on rank 0, which writes them.
+  Velocity u;
+  for (int c = 0; c < 3; ++c) u.c[c] = s.comm().gather_field(g, s.velocity().c[c]);
+  const Field p = s.comm().gather_field(g, s.pressure());
+  if (s.comm().root()) write_whole_fields(whole(g), s.spheres(), u, p, h5_path, xdmf_path);
+}
 
 Integration integrate(const DnsConfig& cfg, Solver& solver, const FlowStatistics& stats, const DnsProgress& progress,
                       const RunControl& control, Integration out,
@@ -308,8 +323,11 @@ Integration integrate(const DnsConfig& cfg, Solver& solver, const FlowStatistics
   int& quiet_samples = out.quiet_samples;
   bool stopped = false;
   while (solver.time() < t_end * (1 - 1e-12) && solver.steps() < cfg.max_steps) {
-    if ((control.interrupted && *control.interrupted) ||
-        (control.stop_at_step > 0 && solver.steps() >= control.stop_at_step)) {
+    bool stop = (control.interrupted && *control.interrupted) ||
+                (control.stop_at_step > 0 && solver.steps() >= control.stop_at_step);
+    // A signal reaches the ranks at different steps: they stop together, at the first that saw it.
+    if (solver.comm().parallel()) stop = solver.comm().max(stop ? 1.0 : 0.0) > 0.0;
+    if (stop) {
       stopped = true;
       break;
     }
@@ -349,12 +367,16 @@ Integration integrate(const DnsConfig& cfg, Solver& solver, const FlowStatistics
 nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const DnsProgress& progress,
                        const RunControl& control) {
   namespace fs = std::filesystem;
-  const DnsCase cs = make_case(cfg);
-  Solver solver(cs.grid, cs.spheres, cs.settings);
+  const Communicator& comm = control.comm;
+  DnsCase cs = make_case(cfg);
+  // Every rank placed the same spheres (make_case is deterministic); rank 0's are taken all the same,
+  // so that no rank can differ (e.g. a threaded relaxation).
+  comm.broadcast(cs.spheres.centres.data(), cs.spheres.centres.size() * sizeof(cs.spheres.centres[0]));
+  Solver solver(cs.grid, cs.spheres, cs.settings, comm);
   const FlowStatistics stats(solver);
   const double nu = cs.settings.nu, D = cfg.diameter;
   const double t_visc = D * D / nu;
-  fs::create_directories(out_dir);
+  if (comm.root()) fs::create_directories(out_dir);
   Integration begin;
   if (control.resume) {
     // The state is the velocity alone: RK3's first substage does not use the previous right-hand side.
@@ -366,18 +388,27 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
     const hid_t file = H5Fopen(checkpoint_h5(out_dir).c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (file < 0) throw std::runtime_error("cannot open " + checkpoint_h5(out_dir));
     const char* names[3] = {"u", "v", "w"};
-    for (int c = 0; c < 3; ++c) read_dataset(file, names[c], solver.velocity().c[c]);
+    // Every rank reads the whole field (read-only) and keeps its slab.
+    Field whole_field(cs.grid.cells());
+    for (int c = 0; c < 3; ++c) {
+      read_dataset(file, names[c], whole_field);
+      comm.scatter_field(solver.grid(), whole_field, solver.velocity().c[c]);
+    }
     H5Fclose(file);
-  } else {
+  } else if (comm.root()) {
     std::ofstream(fs::path(out_dir) / "config.toml") << cfg.text;
     write_spheres_csv(cs.spheres, (fs::path(out_dir) / "spheres.csv").string());
   }
   const auto write_checkpoint = [&](const Solver& s, const Integration& so_far) {
+    // Gathered on rank 0, which writes (serial HDF5).
+    std::array<Field, 3> vel;
+    for (int c = 0; c < 3; ++c) vel[c] = comm.gather_field(s.grid(), s.velocity().c[c]);
+    if (!comm.root()) return;
     const std::string tmp = checkpoint_h5(out_dir) + ".tmp";
     const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file < 0) throw std::runtime_error("cannot create " + tmp);
     const char* names[3] = {"u", "v", "w"};
-    for (int c = 0; c < 3; ++c) write_dataset(file, names[c], s.velocity().c[c], {s.velocity().c[c].size()});
+    for (int c = 0; c < 3; ++c) write_dataset(file, names[c], vel[c], {vel[c].size()});
     H5Fclose(file);
     nlohmann::json j{{"time", s.time()},
                      {"steps", s.steps()},
@@ -416,11 +447,12 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
   const double cell_steps = static_cast<double>(cs.grid.cells()) * static_cast<double>(solver.steps() - steps_at_start);
   j["cell_steps_per_s"] = wall > 0 ? cell_steps / wall : 0.0;
   // CPU time of all threads: on a shared machine the honest measure of cost.
-  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  const double cpu = comm.sum(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);  // all ranks
   j["cpu_time_s"] = cpu;
   j["cell_steps_per_cpu_s"] = cpu > 0 ? cell_steps / cpu : 0.0;
   std::size_t forced = 0;
   for (const auto& f : solver.forced_nodes()) forced += f.size();
+  forced = static_cast<std::size_t>(comm.sum(static_cast<double>(forced)));  // each rank's own nodes
   j["derived"] = {{"cells", cs.grid.n},
                   {"dx", cs.grid.h},
                   {"cells_per_diameter", D / cs.grid.h},
@@ -432,6 +464,7 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
                   {"viscous_time", t_visc},
                   {"dt_last", dt_last},
                   {"forced_nodes", forced},
+                  {"mpi_ranks", comm.size()},
                   {"immersed_boundary", cfg.ib == ImmersedBoundary::mirror ? "mirror" : "staircase"},
                   {"convection", cfg.convection},
                   {"viscous", cfg.viscous == ViscousScheme::crank_nicolson ? "implicit" : "explicit"},
@@ -556,6 +589,9 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
     j["surface_stress_drag"] = ss;
   }
 
+  if (cfg.fields)  // collective: gathered on rank 0
+    write_fields(solver, (fs::path(out_dir) / "fields.h5").string(), (fs::path(out_dir) / "fields.xdmf").string());
+  if (!comm.root()) return j;  // only rank 0 writes
   {
     std::ofstream ts(fs::path(out_dir) / "timeseries.csv");
     ts << "time_viscous,drag,gradient_x,superficial_x,fluid_mean_x,k_f,dissipation,pi_drag,pi_work,surface_slip\n";
@@ -565,8 +601,6 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
          << s.fluid_mean[0] << ',' << s.k_f << ',' << s.dissipation << ',' << s.pi_drag << ',' << s.pi_work << ','
          << s.surface_slip << '\n';
   }
-  if (cfg.fields)
-    write_fields(solver, (fs::path(out_dir) / "fields.h5").string(), (fs::path(out_dir) / "fields.xdmf").string());
   std::ofstream(fs::path(out_dir) / "summary.json") << j.dump(2) << "\n";
   return j;
 }
@@ -688,7 +722,7 @@ nlohmann::json run_realisations(const DnsConfig& cfg, const std::string& out_dir
   out["complete"] = true;
   out["seeds"] = seeds;
   out["source"] = cfg.source;
-  std::ofstream(fs::path(out_dir) / "realisations.json") << out.dump(2) << "\n";
+  if (control.comm.root()) std::ofstream(fs::path(out_dir) / "realisations.json") << out.dump(2) << "\n";
   return out;
 }
 

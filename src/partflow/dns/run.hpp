@@ -28,6 +28,7 @@ struct RunControl {
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by a signal handler: checkpoint and stop
   std::int64_t stop_at_step = 0;  // > 0: checkpoint and stop after this step, as an interruption would
   bool resume = false;            // continue from DIR/checkpoint.h5 and DIR/checkpoint.json
+  Communicator comm;              // the ranks of a decomposed run (parallel.hpp); default: serial
 };
 
 /// The time loop: steps `solver` from its current time to end_time, sampling and testing for steady state.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace partflow::dns {
 
@@ -20,17 +21,19 @@ double norm(const std::array<double, 3>& d) { return std::sqrt(d[0] * d[0] + d[1
 
 }  // namespace
 
-Solver::Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSettings& settings)
-    : grid_(grid),
+Solver::Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSettings& settings,
+               const Communicator& comm)
+    : grid_(decompose(grid, comm)),  // first: a decomposition the grid does not allow throws before any work
       spheres_(spheres),
       settings_(settings),
-      poisson_(grid),
-      u_(grid),
-      rhs_(grid),
-      rhs_prev_(grid),
-      work_(grid),
-      pressure_(grid.field()),
-      scratch_(grid.field()) {
+      comm_(comm),
+      poisson_(grid_, comm),
+      u_(grid_),
+      rhs_(grid_),
+      rhs_prev_(grid_),
+      work_(grid_),
+      pressure_(grid_.field()),
+      scratch_(grid_.field()) {
   if (!spheres_.centres.empty())
     for (int a = 0; a < 3; ++a)
       if (std::abs(grid_.length(a) - spheres_.box) > 1e-9 * spheres_.box)
@@ -43,9 +46,9 @@ void Solver::build_forcing() {
   const double R = spheres_.radius();
   const double h = grid_.h;
   for (int c = 0; c < 3; ++c) {
-    fluid_[c].assign(grid_.cells(), 1);
+    fluid_[c].assign(grid_.storage(), 1);
     forced_[c].clear();
-    for (int k = 0; k < grid_.n[2]; ++k)
+    for (int k = grid_.k_begin(); k < grid_.k_end(); ++k)  // the nodes this rank owns (all in serial)
       for (int j = 0; j < grid_.n[1]; ++j)
         for (int i = 0; i < grid_.n[0]; ++i) {
           const auto x = grid_.position(c, i, j, k);
@@ -64,6 +67,12 @@ void Solver::build_forcing() {
               const double scale = (2.0 * R - r) / r;
               for (int a = 0; a < 3; ++a) xm[a] = spheres_.centres[p][a] + d[a] * scale;
               const Stencil st = trilinear(grid_, c, xm);
+              // The stencil's planes must be stored here (ghost width, parallel.hpp).
+              const int base = static_cast<int>(std::floor(xm[2] / h - (c == 2 ? 0.0 : 0.5)));
+              if (!grid_.stores_plane(base) || !grid_.stores_plane(base + 1))
+                throw std::logic_error("mirror stencil of plane " + std::to_string(k) + " reaches plane " +
+                                       std::to_string(base) + ", beyond the ghost width " +
+                                       std::to_string(grid_.ghost));
               for (int corner = 0; corner < 8; ++corner) {
                 f.stencil[corner] = static_cast<std::uint32_t>(st.node[corner]);
                 f.weight[corner] = st.weight[corner];
@@ -73,7 +82,9 @@ void Solver::build_forcing() {
             break;
           }
         }
-    fluid_count_[c] = static_cast<std::size_t>(std::count(fluid_[c].begin(), fluid_[c].end(), 1));
+    fluid_count_[c] = static_cast<std::size_t>(std::count(fluid_[c].begin() + grid_.owned_begin(),
+                                                          fluid_[c].begin() + grid_.owned_end(), 1));
+    fluid_count_[c] = static_cast<std::size_t>(comm_.sum(static_cast<double>(fluid_count_[c])));
   }
 }
 
@@ -84,8 +95,8 @@ double Solver::stable_dt() const {
     double speed = 0.0;
     for (int c = 0; c < 3; ++c) {
       double m = 0.0;
-      for (double v : u_.c[c]) m = std::max(m, std::abs(v));
-      speed += m;
+      for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) m = std::max(m, std::abs(u_.c[c][n]));
+      speed += comm_.max(m);
     }
     // The controller's target sets the speed scale before the flow develops.
     speed = std::max(speed, norm(settings_.target_mean));
@@ -101,6 +112,8 @@ void Solver::step(double dt) {
   for (auto& f : force_) f = {0, 0, 0};
   for (int c = 0; c < 3; ++c) forcing_[c].assign(forced_[c].size(), 0.0);
   for (int s = 0; s < 3; ++s) substage(dt, rk_gamma[s], rk_zeta[s], s == 0);
+  // Each rank forced its own nodes: the particle forces are the sums of the ranks' parts.
+  if (!force_.empty()) comm_.sum(force_.front().data(), 3 * force_.size());
   time_ += dt;
   ++steps_;
 }
@@ -111,12 +124,15 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
   const double nu = settings_.nu;
   // Explicit right-hand side H = -N(u) + nu L u (Crank-Nicolson: H = -N(u), the viscous term below).
   const bool implicit = settings_.viscous == ViscousScheme::crank_nicolson;
+  // u_'s ghost planes are current here (refreshed after every projection); the loops run over the
+  // owned part [b, e) of each field (all of it in serial).
+  const std::size_t b = grid_.owned_begin(), e = grid_.owned_end();
   if (settings_.convection) convection(grid_, u_, rhs_);
   for (int c = 0; c < 3; ++c) {
     Field& r = rhs_.c[c];
     if (implicit) {
       if (settings_.convection) {
-        for (double& v : r) v = -v;
+        for (std::size_t n = b; n < e; ++n) r[n] = -r[n];
       } else {
         std::fill(r.begin(), r.end(), 0.0);
       }
@@ -124,9 +140,9 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
     }
     laplacian(grid_, u_.c[c], scratch_);
     if (settings_.convection) {
-      for (std::size_t n = 0; n < r.size(); ++n) r[n] = nu * scratch_[n] - r[n];
+      for (std::size_t n = b; n < e; ++n) r[n] = nu * scratch_[n] - r[n];
     } else {
-      for (std::size_t n = 0; n < r.size(); ++n) r[n] = nu * scratch_[n];
+      for (std::size_t n = b; n < e; ++n) r[n] = nu * scratch_[n];
     }
   }
   const double cells = static_cast<double>(grid_.cells());
@@ -137,7 +153,7 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
     const Field& r = rhs_.c[c];
     const Field& rp = rhs_prev_.c[c];
     const double gdt = gamma * dt, zdt = first ? 0.0 : zeta * dt;
-    for (std::size_t n = 0; n < a.size(); ++n) a[n] = uc[n] + gdt * r[n] + zdt * rp[n];
+    for (std::size_t n = b; n < e; ++n) a[n] = uc[n] + gdt * r[n] + zdt * rp[n];
     if (implicit) {
       // Crank-Nicolson over the substage (SMR91 eq 15, alpha_k = beta_k = (gamma_k + zeta_k)/2):
       // (1 - (alpha dt nu / 2) L) a = u + gamma dt H + zeta dt H_prev + (alpha dt nu / 2) L u, solved by FFT.
@@ -145,10 +161,11 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       // fractional step: the steady state depends on dt, docs/dns.md).
       laplacian(grid_, uc, scratch_);
       const double half = 0.5 * adt * nu;
-      for (std::size_t n = 0; n < a.size(); ++n) a[n] += half * scratch_[n];
+      for (std::size_t n = b; n < e; ++n) a[n] += half * scratch_[n];
       poisson_.helmholtz(a, half);
     }
   }
+  comm_.exchange(grid_, work_);  // the mirror stencils read the predictor across the slab boundary
   // Forcing and projection, repeated `forcing_iterations` times (multi-direct
   // forcing in the sense of Luo et al. 2007 / Breugem 2012: each pass forces the
   // solid nodes of the projected field again, so the no-slip error left by the
@@ -176,13 +193,16 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
         // Volume-mean momentum after forcing = target: sum_fluid (a + s) + sum_mirrored (d - s) = U N.
         double sum_fluid = 0.0;
         const auto& mask = fluid_[c];
-        for (std::size_t n = 0; n < a.size(); ++n) sum_fluid += mask[n] ? a[n] : 0.0;
-        const double free_nodes = static_cast<double>(fluid_count_[c]) - static_cast<double>(mirrored);
-        shift = (settings_.target_mean[c] * cells - sum_fluid - sum_desired) / free_nodes;
+        for (std::size_t n = b; n < e; ++n) sum_fluid += mask[n] ? a[n] : 0.0;
+        // Sums over the whole box: each rank's part, added in rank order (parallel.hpp).
+        double part[3] = {sum_fluid, sum_desired, static_cast<double>(mirrored)};
+        comm_.sum(part, 3);
+        const double free_nodes = static_cast<double>(fluid_count_[c]) - part[2];
+        shift = (settings_.target_mean[c] * cells - part[0] - part[1]) / free_nodes;
       } else if (pass == 0) {
         shift = adt * settings_.fixed_gradient[c];
       }
-      for (double& v : a) v += shift;
+      for (std::size_t n = b; n < e; ++n) a[n] += shift;
       g_step_[c] += alpha * shift / adt;
       // Direct forcing on the solid nodes: f = (u_d - a) / (alpha dt); the particle feels -rho f h^3.
       for (std::size_t m = 0; m < forced.size(); ++m) {
@@ -193,7 +213,9 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
         forcing_[c][m] += alpha * f;
       }
     }
-    project(grid_, poisson_, work_, scratch_, adt);
+    comm_.exchange(grid_, work_);  // the forced nodes next to the slab boundary enter the divergence
+    project(grid_, poisson_, work_, scratch_, adt);  // phi's ghosts are refreshed by the solve
+    comm_.exchange(grid_, work_);  // for the next pass or substage (and u_ after the step)
     // RK-weighted like g: sum_s alpha_s p_s is the pressure that balances the step's weighted
     // right-hand side at the fluid nodes (the substages' p_s and g_s differ at steady state,
     // because each projection moves momentum between solid and fluid nodes).
@@ -207,8 +229,8 @@ std::array<double, 3> Solver::volume_mean() const {
   std::array<double, 3> m{};
   for (int c = 0; c < 3; ++c) {
     double s = 0.0;
-    for (double v : u_.c[c]) s += v;
-    m[c] = s / static_cast<double>(grid_.cells());
+    for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) s += u_.c[c][n];
+    m[c] = comm_.sum(s) / static_cast<double>(grid_.cells());
   }
   return m;
 }
@@ -218,7 +240,7 @@ double Solver::max_solid_velocity() const {
   for (int c = 0; c < 3; ++c)
     for (const auto& f : forced_[c])
       if (!f.mirrored) m = std::max(m, std::abs(u_.c[c][f.node]));
-  return m;
+  return comm_.max(m);
 }
 
 }  // namespace partflow::dns

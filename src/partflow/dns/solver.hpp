@@ -70,14 +70,19 @@ struct ForcedNode {
 
 class Solver {
  public:
-  Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSettings& settings);
+  /// `grid` is the whole box; with a Communicator of several ranks the solver keeps the slab of
+  /// this rank (decompose(): throws DecompositionError for a split the grid does not allow).
+  Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSettings& settings,
+         const Communicator& comm = Communicator());
 
   /// One RK3 step of size dt.
   void step(double dt);
   /// The stable time step: min(cfl h / max(|u|+|v|+|w|), viscous_number h^2 / nu).
   double stable_dt() const;
 
+  /// This rank's slab (the whole box in serial); fields are indexed by grid().index().
   const Grid& grid() const { return grid_; }
+  const Communicator& comm() const { return comm_; }
   const SphereAssembly& spheres() const { return spheres_; }
   const SolverSettings& settings() const { return settings_; }
   Velocity& velocity() { return u_; }
@@ -87,14 +92,16 @@ class Solver {
   const Field& pressure() const { return pressure_; }
   /// Mean pressure gradient g of the last step (per unit mass, RK-weighted over its substages).
   const std::array<double, 3>& mean_gradient() const { return g_step_; }
-  /// Hydrodynamic force on each particle over the last step (N), total including the mean-pressure part.
+  /// Hydrodynamic force on each particle over the last step (N), total including the mean-pressure part
+  /// (summed over the ranks: the same on every rank).
   const std::vector<std::array<double, 3>>& particle_forces() const { return force_; }
   /// Volume mean of u (the superficial velocity for fixed particles).
   std::array<double, 3> volume_mean() const;
   /// Largest |u| over solid nodes after the step (no-slip error; particle velocity is 0).
   double max_solid_velocity() const;
   const std::array<std::vector<ForcedNode>, 3>& forced_nodes() const { return forced_; }
-  /// IB forcing f (per unit mass) at each forced node over the last step (RK-weighted), same order as forced_nodes().
+  /// IB forcing f (per unit mass) at each forced node over the last step (RK-weighted), same order as
+  /// forced_nodes() (this rank's nodes: those of its owned planes).
   const std::array<std::vector<double>, 3>& forcing() const { return forcing_; }
   /// 1 where the velocity node of component c is in the fluid, 0 in a sphere.
   const std::array<std::vector<std::uint8_t>, 3>& fluid_mask() const { return fluid_; }
@@ -109,6 +116,7 @@ class Solver {
   Grid grid_;
   SphereAssembly spheres_;
   SolverSettings settings_;
+  Communicator comm_;
   PoissonSolver poisson_;
   Velocity u_, rhs_, rhs_prev_, work_;
   Field pressure_, scratch_;

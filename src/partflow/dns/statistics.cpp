@@ -6,6 +6,15 @@
 
 namespace partflow::dns {
 
+namespace {
+/// Whether point x (in the box) lies in one of this rank's owned planes: each point is measured by
+/// exactly one rank, whose ghosts hold the stencils (parallel.hpp).
+bool owns_point(const Grid& g, const std::array<double, 3>& x) {
+  const int k = std::clamp(static_cast<int>(std::floor(x[2] / g.h)), 0, g.n[2] - 1);
+  return g.owns_plane(k);
+}
+}  // namespace
+
 double interpolate(const Grid& g, const Field& f, int c, const std::array<double, 3>& x) {
   const Stencil s = trilinear(g, c, x);
   double v = 0.0;
@@ -17,8 +26,9 @@ FlowStatistics::FlowStatistics(const Solver& s) {
   const Grid& g = s.grid();
   const SphereAssembly& sp = s.spheres();
   const double R = sp.radius();
-  fluid_centre_.assign(g.cells(), 1);
-  for (int k = 0; k < g.n[2]; ++k)
+  // Masks over this rank's owned planes (grid.hpp; the whole box in serial).
+  fluid_centre_.assign(g.storage(), 1);
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const auto x = g.position(3, i, j, k);
@@ -30,11 +40,12 @@ FlowStatistics::FlowStatistics(const Solver& s) {
           }
         }
       }
-  for (auto f : fluid_centre_) fluid_centres_ += f;
+  for (std::size_t n = g.owned_begin(); n < g.owned_end(); ++n) fluid_centres_ += fluid_centre_[n];
+  fluid_centres_ = static_cast<std::size_t>(s.comm().sum(static_cast<double>(fluid_centres_)));
   // Fluid volume fraction of each cell, 4^3 sub-samples (cells far from every surface are 0 or 1).
-  fluid_fraction_.assign(g.cells(), 1.0f);
+  fluid_fraction_.assign(g.storage(), 1.0f);
   constexpr int sub = 4;
-  for (int k = 0; k < g.n[2]; ++k)
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const auto x = g.position(3, i, j, k);
@@ -98,7 +109,7 @@ Sample FlowStatistics::measure(const Solver& s) const {
   // Fluid-phase moments at the cell centres.
   std::array<double, 3> sum{};
   std::array<std::array<double, 3>, 3> sum2{};
-  for (int k = 0; k < g.n[2]; ++k)
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const std::size_t n = g.index(i, j, k);
@@ -112,6 +123,19 @@ Sample FlowStatistics::measure(const Solver& s) const {
           for (int b = 0; b < 3; ++b) sum2[a][b] += v[a] * v[b];
         }
       }
+  {
+    // The whole box's sums: each rank's part, added in rank order (parallel.hpp).
+    double part[12];
+    for (int a = 0; a < 3; ++a) {
+      part[a] = sum[a];
+      for (int b = 0; b < 3; ++b) part[3 + 3 * a + b] = sum2[a][b];
+    }
+    s.comm().sum(part, 12);
+    for (int a = 0; a < 3; ++a) {
+      sum[a] = part[a];
+      for (int b = 0; b < 3; ++b) sum2[a][b] = part[3 + 3 * a + b];
+    }
+  }
   const double nf = static_cast<double>(fluid_centres_);
   for (int a = 0; a < 3; ++a) out.fluid_mean[a] = sum[a] / nf;
   for (int a = 0; a < 3; ++a)
@@ -141,7 +165,7 @@ Sample FlowStatistics::measure(const Solver& s) const {
   const auto at = [&](int c, int i, int j, int k) {
     return u.c[c][g.index(Grid::wrap(i, g.n[0]), Grid::wrap(j, g.n[1]), Grid::wrap(k, g.n[2]))];
   };
-  for (int k = 0; k < g.n[2]; ++k)
+  for (int k = g.k_begin(); k < g.k_end(); ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const double weight = fluid_fraction_[g.index(i, j, k)];
@@ -180,18 +204,23 @@ Sample FlowStatistics::measure(const Solver& s) const {
   // The scheme's own dissipation over all nodes, and the IB power, for the discrete budget.
   double grid_diss = 0.0;
   for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < g.n[2]; ++k)
+    for (int k = g.k_begin(); k < g.k_end(); ++k)
       for (int j = 0; j < g.n[1]; ++j)
         for (int i = 0; i < g.n[0]; ++i) {
           const double v = at(c, i, j, k);
           const double dx = at(c, i + 1, j, k) - v, dy = at(c, i, j + 1, k) - v, dz = at(c, i, j, k + 1) - v;
           grid_diss += dx * dx + dy * dy + dz * dz;
         }
-  out.grid_dissipation = mu * grid_diss / (g.h * g.h * static_cast<double>(g.cells()));
   double power = 0.0;
   for (int c = 0; c < 3; ++c)
     for (std::size_t m = 0; m < s.forced_nodes()[c].size(); ++m)
       power += u.c[c][s.forced_nodes()[c][m].node] * s.forcing()[c][m];
+  {
+    double part[3] = {diss, grid_diss, power};
+    s.comm().sum(part, 3);
+    diss = part[0], grid_diss = part[1], power = part[2];
+  }
+  out.grid_dissipation = mu * grid_diss / (g.h * g.h * static_cast<double>(g.cells()));
   out.ib_power = set.rho * power / static_cast<double>(g.cells());
   out.dissipation = mu * diss / (g.h * g.h * static_cast<double>(g.cells()));
   const double phi = sp.centres.empty() ? 0.0 : sp.solid_fraction();
@@ -200,6 +229,7 @@ Sample FlowStatistics::measure(const Solver& s) const {
                            out.gradient[2] * out.superficial[2]);
   double slip = 0.0;
   for (const auto& x : surface_points_) {
+    if (!owns_point(g, x)) continue;  // another rank's (its stencils reach one plane beyond: in the ghosts)
     double m2 = 0.0;
     for (int c = 0; c < 3; ++c) {
       const double v = interpolate(g, u.c[c], c, x);
@@ -207,13 +237,15 @@ Sample FlowStatistics::measure(const Solver& s) const {
     }
     slip = std::max(slip, std::sqrt(m2));
   }
+  slip = s.comm().max(slip);
   out.surface_slip = U > 0 ? slip / U : slip;
   return out;
 }
 
-double FlowStatistics::parallel_integral_length(const Solver& s) const {
-  const Grid& g = s.grid();
-  const Velocity& u = s.velocity();
+namespace {
+/// parallel_integral_length on the whole box (serial grid g; u and the fluid-centre mask of it).
+double integral_length(const Grid& g, const Velocity& u, const std::vector<std::uint8_t>& fluid_centre_,
+                       std::size_t fluid_centres_) {
   // Cell-centred velocity and its fluid mean, then u''_par = (u - <u>_f).e_par (0 in the solid).
   std::array<Field, 3> v{g.field(), g.field(), g.field()};
   std::array<double, 3> mean{};
@@ -273,6 +305,23 @@ double FlowStatistics::parallel_integral_length(const Solver& s) const {
     integral += 0.5 * (R[m - 1] + R[m]) * g.h;
   }
   return integral / R[0];
+}
+}  // namespace
+
+double FlowStatistics::parallel_integral_length(const Solver& s) const {
+  const Grid& g = s.grid();
+  const Communicator& comm = s.comm();
+  if (!g.distributed()) return integral_length(g, s.velocity(), fluid_centre_, fluid_centres_);
+  // The correlation pairs points up to half the box apart: the velocity and the mask are gathered
+  // on rank 0 (4 values per cell, once per run: the final state), which computes and broadcasts.
+  Velocity whole_u;
+  for (int c = 0; c < 3; ++c) whole_u.c[c] = comm.gather_field(g, s.velocity().c[c]);
+  std::vector<unsigned char> mask;
+  comm.gather(fluid_centre_.data() + g.owned_begin(), g.owned_end() - g.owned_begin(), mask);
+  double L = 0.0;
+  if (comm.root()) L = integral_length(whole(g), whole_u, std::vector<std::uint8_t>(mask.begin(), mask.end()), fluid_centres_);
+  comm.broadcast(&L, sizeof L);
+  return L;
 }
 
 std::array<std::array<double, 3>, 3> slip_frame(const std::array<double, 3>& w) {
@@ -366,6 +415,7 @@ SurfaceStressForces surface_stress_forces(const Solver& s, double offset_cells, 
       const std::array<double, 3> n{rho * std::cos(az), rho * std::sin(az), z};
       std::array<double, 3> x{};
       for (int a = 0; a < 3; ++a) x[a] = sp.centres[p][a] + Rc * n[a];
+      if (!owns_point(g, wrap(x))) continue;  // another rank's point (stencils within 2 planes: ghosts)
       const double pressure = interpolate(g, s.pressure(), 3, wrap(x));  // p'/rho_f
       std::array<double, 3> v{};
       std::array<std::array<double, 3>, 3> grad{};  // grad[c][d] = du_c/dx_d
@@ -386,9 +436,14 @@ SurfaceStressForces surface_stress_forces(const Solver& s, double offset_cells, 
         F[c] += t * area;
       }
     }
-    const double enclosed = 4.0 / 3.0 * std::numbers::pi * Rc * Rc * Rc;
-    for (int c = 0; c < 3; ++c) out.force[p][c] = F[c] + set.rho * gradient[c] * enclosed;
+    out.force[p] = F;
   }
+  // Each rank integrated its own points: the sums over the ranks, then the mean-pressure part.
+  if (!out.force.empty()) s.comm().sum(out.force.front().data(), 3 * out.force.size());
+  const double enclosed = 4.0 / 3.0 * std::numbers::pi * Rc * Rc * Rc;
+  for (std::size_t p = 0; p < sp.centres.size(); ++p)
+    if (out.valid[p])
+      for (int c = 0; c < 3; ++c) out.force[p][c] = out.force[p][c] + set.rho * gradient[c] * enclosed;
   return out;
 }
 
