@@ -272,6 +272,59 @@ fields = false
   expect_agree(p, 1e-10, 1e-12);
 }
 
+// Checkpoint and resume on 2 ranks (the checkpoint gathered on rank 0, read back by every rank
+// into its slab): bit-identical to the uninterrupted 2-rank run; and a 2-rank checkpoint resumed on
+// 1 rank agrees with it to round-off (the file holds the whole box, whatever the rank count).
+TEST(DnsMpi, CheckpointOnTwoRanksResumesExactly) {
+  namespace fs = std::filesystem;
+  const Communicator comm = world();
+  const DnsConfig cfg = load_dns_config(R"([dns.particles]
+arrangement = "simple_cubic"
+solid_fraction = 0.125
+[dns.fluid]
+re_m = 1.0
+[dns.grid]
+cells_per_diameter = 8
+[dns.run]
+end_time = 0.25
+steady_rate = 0
+sample_every = 10
+[dns.output]
+fields = false
+)",
+                                        "resume");
+  fs::path dir = fs::temp_directory_path() / ("partflow_dns_mpi_resume_" + std::to_string(::getpid()));
+  {  // rank 0's directory for everyone
+    std::string d = dir.string();
+    long n = static_cast<long>(d.size());
+    comm.broadcast(&n, sizeof n);
+    d.resize(static_cast<std::size_t>(n));
+    comm.broadcast(d.data(), d.size());
+    dir = d;
+  }
+  RunControl both;
+  both.comm = comm;
+  const nlohmann::json full = run_dns(cfg, (dir / "full").string(), {}, both);
+  RunControl stop = both;
+  stop.stop_at_step = 40;
+  const nlohmann::json stopped = run_dns(cfg, (dir / "stopped").string(), {}, stop);
+  if (comm.root()) {  // the stopped run's directory, copied for the 1-rank resume
+    fs::copy(dir / "stopped", dir / "serial", fs::copy_options::recursive);
+  }
+  RunControl resume = both;
+  resume.resume = true;
+  const nlohmann::json resumed = run_dns(cfg, (dir / "stopped").string(), {}, resume);
+  if (!comm.root()) return;
+  RunControl serial;
+  serial.resume = true;
+  const nlohmann::json resumed_serial = run_dns(cfg, (dir / "serial").string(), {}, serial);
+  EXPECT_FALSE(stopped["complete"].get<bool>());
+  std::string where;
+  EXPECT_EQ(max_difference(full, resumed, 1e-300, where), 0.0) << "2-rank resume differs at " << where;
+  EXPECT_LT(max_difference(full, resumed_serial, 1e-12, where), 1e-10) << "1-rank resume differs at " << where;
+  fs::remove_all(dir);
+}
+
 // A decomposition the grid does not allow is refused on every rank before any work, naming the
 // grid, the rank count and what is allowed: 8 planes on 2 ranks leave 4 to the other rank (< 6).
 TEST(DnsMpi, ThinSlabsAreRefused) {
