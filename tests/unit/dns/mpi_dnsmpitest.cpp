@@ -220,25 +220,20 @@ void expect_agree(const Pair& p, double tolerance, double floor) {
   show("L_par/D", p.one["parallel_integral_length_over_D"], p.two["parallel_integral_length_over_D"]);
 }
 
+/// Stokes flow (Re_m = 1: every quantity of order one) through a simple cubic array, phi = 0.125,
+/// D/dx = 8, for end_time D^2/nu.
+std::string simple_cubic_stokes(double end_time, int sample_every, bool fields) {
+  return "[dns.particles]\narrangement = \"simple_cubic\"\nsolid_fraction = 0.125\n[dns.fluid]\nre_m = 1.0\n"
+         "[dns.grid]\ncells_per_diameter = 8\n[dns.run]\nend_time = " +
+         std::to_string(end_time) + "\nsteady_rate = 0\nsample_every = " + std::to_string(sample_every) +
+         "\n[dns.output]\nfields = " + (fields ? "true" : "false") + "\n";
+}
+
 // (b) Stokes flow through a simple cubic array, D/dx = 8 (13 planes: slabs of 7 and 6): the sphere
 // at the box centre is cut by the slab boundary at z = 7 h. Every number of summary.json (F, g, k_f,
 // R_ij, b_ij, dissipation, Pi, the budgets, surface slip, the surface-stress forces, L_par) agrees.
 TEST(DnsMpi, SimpleCubicStokesOneVsTwoRanks) {
-  const Pair p = run_both(R"([dns.particles]
-arrangement = "simple_cubic"
-solid_fraction = 0.125
-[dns.fluid]
-re_m = 1.0
-[dns.grid]
-cells_per_diameter = 8
-[dns.run]
-end_time = 0.5
-steady_rate = 0
-sample_every = 20
-[dns.output]
-fields = true
-)",
-                          "sc_stokes");
+  const Pair p = run_both(simple_cubic_stokes(0.5, 20, true), "sc_stokes");
   if (!world().root()) return;
   EXPECT_TRUE(straddles(p.cs, p.slab));
   EXPECT_EQ(p.two["steps"], p.one["steps"]);
@@ -278,21 +273,7 @@ fields = false
 TEST(DnsMpi, CheckpointOnTwoRanksResumesExactly) {
   namespace fs = std::filesystem;
   const Communicator comm = world();
-  const DnsConfig cfg = load_dns_config(R"([dns.particles]
-arrangement = "simple_cubic"
-solid_fraction = 0.125
-[dns.fluid]
-re_m = 1.0
-[dns.grid]
-cells_per_diameter = 8
-[dns.run]
-end_time = 0.25
-steady_rate = 0
-sample_every = 10
-[dns.output]
-fields = false
-)",
-                                        "resume");
+  const DnsConfig cfg = load_dns_config(simple_cubic_stokes(0.25, 10, false), "resume");
   fs::path dir = fs::temp_directory_path() / ("partflow_dns_mpi_resume_" + std::to_string(::getpid()));
   {  // rank 0's directory for everyone
     std::string d = dir.string();
