@@ -130,7 +130,7 @@ int DnsCommand::run() const {
   const dns::Communicator comm = dns::Communicator::world();
   DnsCommandOptions o = *options;
   if (!comm.root()) o.quiet = true;  // only rank 0 prints
-  std::ostringstream quiet_rank;  // the other ranks' messages (rank 0 prints them)
+  std::ostringstream quiet_rank;     // the other ranks' messages (rank 0 prints them)
   std::ostream& err = comm.root() ? std::cerr : quiet_rank;
   const bool resume = !o.resume_dir.empty();
   if (resume) o.out_dir = o.resume_dir;
@@ -186,7 +186,7 @@ int DnsCommand::run() const {
   }
   if (!resume && !o.force && o.realisations == 0 && fs::exists(fs::path(o.out_dir) / "summary.json")) {
     err << "partflow dns: error: --out " << o.out_dir
-              << ": the directory already holds a summary.json; choose another --out or pass --force\n";
+        << ": the directory already holds a summary.json; choose another --out or pass --force\n";
     return 2;
   }
   std::error_code ec;

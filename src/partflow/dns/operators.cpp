@@ -277,7 +277,8 @@ PoissonSolver::PoissonSolver(const Grid& g, const Communicator& comm)
       plans_->backward = fftw_mpi_plan_dft_c2r_3d(nz, ny, nx, plans_->spectrum, plans_->real, c,
                                                   FFTW_ESTIMATE | FFTW_MPI_TRANSPOSED_IN);
     }
-    if (!plans_->forward || !plans_->backward) throw std::runtime_error("FFTW-MPI could not plan the Poisson transforms");
+    if (!plans_->forward || !plans_->backward)
+      throw std::runtime_error("FFTW-MPI could not plan the Poisson transforms");
     // Local modes in the transposed layout: m = i + nxc (k + nz j_local).
     const std::size_t modes = nxc * static_cast<std::size_t>(nz) * static_cast<std::size_t>(n1);
     inverse_eigenvalue_.assign(modes, 0.0);
@@ -329,7 +330,8 @@ void PoissonSolver::load(const Field& rhs) {
   // Owned planes into the padded rows of FFTW-MPI's real slab.
   const std::size_t nx = static_cast<std::size_t>(grid_.n[0]), rows = grid_.plane_size() / nx * grid_.owned_planes();
   const double* src = rhs.data() + grid_.owned_begin();
-  for (std::size_t r = 0; r < rows; ++r) std::copy(src + r * nx, src + (r + 1) * nx, plans_->real + r * plans_->padded_row);
+  for (std::size_t r = 0; r < rows; ++r)
+    std::copy(src + r * nx, src + (r + 1) * nx, plans_->real + r * plans_->padded_row);
 }
 
 void PoissonSolver::store(Field& rhs) const {

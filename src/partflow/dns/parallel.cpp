@@ -52,8 +52,7 @@ Communicator Communicator::world() {
 void Communicator::sum(double* x, std::size_t count) const {
   if (!parallel() || count == 0) return;
   std::vector<double> all(count * static_cast<std::size_t>(size_));
-  MPI_Allgather(x, static_cast<int>(count), MPI_DOUBLE, all.data(), static_cast<int>(count), MPI_DOUBLE,
-                impl_->comm);
+  MPI_Allgather(x, static_cast<int>(count), MPI_DOUBLE, all.data(), static_cast<int>(count), MPI_DOUBLE, impl_->comm);
   for (std::size_t q = 0; q < count; ++q) {
     double s = all[q];
     for (int r = 1; r < size_; ++r) s += all[static_cast<std::size_t>(r) * count + q];
@@ -88,8 +87,8 @@ void Communicator::gather(const void* local, std::size_t bytes, std::vector<unsi
   std::vector<int> counts(sizes.begin(), sizes.end()), offsets(sizes.size(), 0);
   for (std::size_t r = 1; r < sizes.size(); ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
   if (root()) all.assign(static_cast<std::size_t>(offsets.back() + counts.back()), 0);
-  MPI_Gatherv(local, static_cast<int>(bytes), MPI_BYTE, root() ? all.data() : nullptr, counts.data(),
-              offsets.data(), MPI_BYTE, 0, impl_->comm);
+  MPI_Gatherv(local, static_cast<int>(bytes), MPI_BYTE, root() ? all.data() : nullptr, counts.data(), offsets.data(),
+              MPI_BYTE, 0, impl_->comm);
 }
 
 void Communicator::exchange(const Grid& g, Field& f) const {

@@ -54,7 +54,7 @@ class Communicator {
   double max(double x) const;
   /// Rank root's `bytes` at `data` to every rank.
   void broadcast(void* data, std::size_t bytes, int root = 0) const;
-  /// Each rank's `count` longs, in rank order, on every rank.
+  /// Every rank's value, in rank order, on every rank.
   std::vector<long> all_gather(long value) const;
   /// Concatenates every rank's `bytes` at `local` in rank order into `all` on rank 0 (MPI_Gatherv).
   void gather(const void* local, std::size_t bytes, std::vector<unsigned char>& all) const;

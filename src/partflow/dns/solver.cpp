@@ -82,8 +82,8 @@ void Solver::build_forcing() {
             break;
           }
         }
-    fluid_count_[c] = static_cast<std::size_t>(std::count(fluid_[c].begin() + grid_.owned_begin(),
-                                                          fluid_[c].begin() + grid_.owned_end(), 1));
+    fluid_count_[c] = static_cast<std::size_t>(
+        std::count(fluid_[c].begin() + grid_.owned_begin(), fluid_[c].begin() + grid_.owned_end(), 1));
     fluid_count_[c] = static_cast<std::size_t>(comm_.sum(static_cast<double>(fluid_count_[c])));
   }
 }
@@ -213,9 +213,9 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
         forcing_[c][m] += alpha * f;
       }
     }
-    comm_.exchange(grid_, work_);  // the forced nodes next to the slab boundary enter the divergence
+    comm_.exchange(grid_, work_);                    // the forced nodes next to the slab boundary enter the divergence
     project(grid_, poisson_, work_, scratch_, adt);  // phi's ghosts are refreshed by the solve
-    comm_.exchange(grid_, work_);  // for the next pass or substage (and u_ after the step)
+    comm_.exchange(grid_, work_);                    // for the next pass or substage (and u_ after the step)
     // RK-weighted like g: sum_s alpha_s p_s is the pressure that balances the step's weighted
     // right-hand side at the fluid nodes (the substages' p_s and g_s differ at steady state,
     // because each projection moves momentum between solid and fluid nodes).

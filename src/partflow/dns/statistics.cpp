@@ -319,7 +319,8 @@ double FlowStatistics::parallel_integral_length(const Solver& s) const {
   std::vector<unsigned char> mask;
   comm.gather(fluid_centre_.data() + g.owned_begin(), g.owned_end() - g.owned_begin(), mask);
   double L = 0.0;
-  if (comm.root()) L = integral_length(whole(g), whole_u, std::vector<std::uint8_t>(mask.begin(), mask.end()), fluid_centres_);
+  if (comm.root())
+    L = integral_length(whole(g), whole_u, std::vector<std::uint8_t>(mask.begin(), mask.end()), fluid_centres_);
   comm.broadcast(&L, sizeof L);
   return L;
 }

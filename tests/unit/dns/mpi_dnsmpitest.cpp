@@ -5,14 +5,13 @@
 // All collective work comes first and the comparisons after, with non-fatal EXPECTs, so that a
 // failure on one rank cannot leave the other waiting.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <string>
-
-#include <unistd.h>
 
 #include "partflow/dns/parallel.hpp"
 #include "partflow/dns/run.hpp"
