@@ -720,10 +720,9 @@ nlohmann::json run_realisations(const DnsConfig& cfg, const std::string& out_dir
   }
   nlohmann::json out = combine_realisations(summaries);
   out["complete"] = true;
-  if (!control.comm.root()) return out;  // only rank 0 writes
   out["seeds"] = seeds;
   out["source"] = cfg.source;
-  std::ofstream(fs::path(out_dir) / "realisations.json") << out.dump(2) << "\n";
+  if (control.comm.root()) std::ofstream(fs::path(out_dir) / "realisations.json") << out.dump(2) << "\n";
   return out;
 }
 
