@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "partflow/contact/contact_coefficients.hpp"
+#include "partflow/sim/force_kernel.hpp"
 
 namespace partflow {
 
@@ -63,6 +64,7 @@ struct RunSection {
   double grow_strain = 1.0;
   std::string initial_file;
   int threads = 0;
+  ForceKernel force_kernel = ForceKernel::automatic;  // scalar or SIMD force pass (EngineSettings::force_kernel)
   // Largest overlap (fraction of the pair diameter) a file start may hold;
   // unset: follows the stiffness (run/prepare.cpp, initial_overlap_limit).
   std::optional<double> initial_max_overlap;

@@ -128,6 +128,10 @@ const std::vector<Key> table = {
      "CSV of particles (needs system.box) or a partflow HDF5 snapshot (.h5); only with initial = \"file\""},
     {"run", "threads", &at<run, &RunSection::threads>, between(0, 1024),
      "0 (all cores) or 1..1024", "-", "OpenMP threads; 0 = all cores (or OMP_NUM_THREADS)"},
+    {"run", "force_kernel", choice<run, &RunSection::force_kernel>(), {}, nullptr, "-",
+     "force pass of the steps that do not sample: automatic = the SIMD pass where it was measured faster "
+     "(AVX-512), else scalar; scalar = the reference kernel; simd = the SIMD pass on any instruction set",
+     nullptr, {to_string(ForceKernel::automatic), to_string(ForceKernel::scalar), to_string(ForceKernel::simd)}},
     {"run", "initial_max_overlap", &at<run, &RunSection::initial_max_overlap>, above_up_to(0, 0.5),
      "0 < initial_max_overlap <= 0.5 (fraction of the pair diameter)", "-",
      "largest overlap a file start may hold, as a fraction of the pair diameter",

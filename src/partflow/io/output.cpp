@@ -86,6 +86,9 @@ nlohmann::json summary_json(const RunConfig& c, const RunPlan& d, const Summary&
                      {"git_commit", build_info::git_commit},
                      {"thread_wall_time_s", thread_seconds},
                      {"omp_wait_policy", info.omp_wait_policy},
+                     {"force_kernel", info.force_kernel},
+                     {"force_pass", info.force_pass},
+                     {"simd_target", info.simd_target},
                      {"segments", info.segments}};
   s["solid_fraction"] = info.solid_fraction;
   s["seed"] = c.run.seed;

@@ -30,6 +30,9 @@ struct RunInfo {
   std::string host;
   std::string command_line;     // as the CLI received it; empty when run as a library
   std::string omp_wait_policy;  // OMP_WAIT_POLICY as the run saw it (the CLI defaults it to passive)
+  std::string force_kernel;     // run.force_kernel as asked for ("automatic", "scalar", "simd")
+  std::string force_pass;       // the pass the steps that do not sample ran: "simd" or "scalar"
+  std::string simd_target;      // the instruction set the SIMD pass's run-time dispatch picked ("AVX3", ...)
   // Every segment of the run (the first start and each --resume), oldest
   // first, as DIR/run.json records them: start/end step and strain, wall
   // time, threads, command line, host. Empty: this one segment only.

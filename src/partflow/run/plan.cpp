@@ -60,6 +60,7 @@ RunPlan derive_plan(const RunConfig& c, double lightest_mass) {
       static_cast<std::int64_t>(std::floor(c.output.solidlike_age * d.binary_collision_time / e.dt));
   e.skin = c.neighbor.skin * dia;
   e.sort_above = c.neighbor.sort_above;
+  e.force_kernel = c.run.force_kernel;
   if (c.shear_pressure) {  // sim/pressure_control.hpp: the target in engine units, the rate gammadot / T
     e.pressure.target = *c.shear_pressure * rho * dia * dia * g * g;
     e.pressure.rate = g / *c.shear_pressure_time;

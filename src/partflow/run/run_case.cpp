@@ -165,6 +165,11 @@ CaseResult run_dim(const RunConfig& c, const std::optional<std::string>& dir, co
   const RunPlan& plan = prepared.plan;
   const RunSchedule& sched = plan.schedule;
   Simulation<Dim>& sim = prepared.simulation;
+  // Sampling steps always run the scalar kernel (it fills the energies);
+  // force_pass is the pass of all other steps, resolved once by the engine.
+  info.force_kernel = to_string(plan.engine.force_kernel);
+  info.force_pass = sim.simd_force_pass() ? "simd" : "scalar";
+  info.simd_target = simd_target_name();
   const double dt = plan.engine.dt;
   CaseResult r;
   InstantSample<Dim> sample;

@@ -460,7 +460,7 @@ bool simd_target_is_preferred() { return HWY_DYNAMIC_DISPATCH(TargetIsPreferred)
 const char* to_string(ForceKernel k) {
   switch (k) {
     case ForceKernel::automatic:
-      return "auto";
+      return "automatic";
     case ForceKernel::scalar:
       return "scalar";
     case ForceKernel::simd:

@@ -22,18 +22,10 @@
 
 #include "partflow/contact/contact_coefficients.hpp"
 #include "partflow/contact/contact_law.hpp"
+#include "partflow/sim/force_kernel.hpp"
 #include "partflow/sim/pair_kernel.hpp"
 
 namespace partflow {
-
-/// Which force pass the engine runs (EngineSettings::force_kernel).
-enum class ForceKernel {
-  automatic,  // the SIMD pass where it was measured faster (AVX-512), else scalar
-  scalar,     // process_pairs (pair_kernel.hpp), the reference
-  simd,       // the Highway pass even on the portable fallback target (for tests)
-};
-
-const char* to_string(ForceKernel k);
 
 /// The coefficients of a contact law in the form the SIMD pass reads.
 struct SimdLaw {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -60,6 +61,29 @@ TEST(Cli, RunWritesOutputsAndRefusesToOverwrite) {
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_NE(again.output.find("--force"), std::string::npos);
   EXPECT_EQ(run("run -q --force --set run.strain=2 --set run.warmup_strain=1 --out " + dir.string()).exit_code, 0);
+}
+
+TEST(Cli, ForceKernelKeyChoosesThePassAndSummaryRecordsIt) {
+  // run.force_kernel reaches the engine: provenance says which pass ran, and
+  // the two passes give the same bits for the linear law (the built-in 2D
+  // case; docs/performance.md, "Same answers").
+  std::map<std::string, nlohmann::json> summary;
+  for (const char* kernel : {"scalar", "simd"}) {
+    const auto dir = scratch(std::string("kernel-") + kernel);
+    const Result r =
+        run(std::string("run -q --force --set run.strain=2 --set run.warmup_strain=1 --set run.force_kernel=") +
+            kernel + " --out " + dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(dir / "summary.json");
+    summary[kernel] = nlohmann::json::parse(in);
+    const auto& p = summary[kernel]["provenance"];
+    EXPECT_EQ(p["force_kernel"], kernel);
+    EXPECT_EQ(p["force_pass"], kernel);
+    EXPECT_TRUE(p["simd_target"].is_string() && !p["simd_target"].get<std::string>().empty());
+  }
+  for (const char* key : {"xy", "yy", "xx"})
+    EXPECT_EQ(summary["scalar"]["stress"]["inertial"][key]["mean"], summary["simd"]["stress"]["inertial"][key]["mean"])
+        << key;
 }
 
 TEST(Cli, BadInputExitsTwoWithOneMessageAndWritesNothing) {

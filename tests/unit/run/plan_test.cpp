@@ -26,6 +26,15 @@ TEST(RunPlan, DerivedParametersFollowBabic) {
   EXPECT_NEAR(d.k_star, pi / (4.0 * 0.01 * 0.01), 1e-8);
 }
 
+TEST(RunPlan, ForceKernelReachesTheEngine) {
+  EXPECT_EQ(derive_plan(load_config(base, "case.toml", {}), pi / 4.0).engine.force_kernel, ForceKernel::automatic);
+  for (const auto& [name, kernel] : {std::pair{"scalar", ForceKernel::scalar}, std::pair{"simd", ForceKernel::simd}}) {
+    const RunConfig c = load_config(base, "case.toml", {std::string("run.force_kernel=") + name});
+    EXPECT_EQ(derive_plan(c, pi / 4.0).engine.force_kernel, kernel) << name;
+    EXPECT_STREQ(to_string(kernel), name);
+  }
+}
+
 TEST(RunPlan, CampbellKStarGivesTheStatedTimeStep) {
   // Campbell section 5: gammadot T_bc = 0.0005 at k_star = 1e7 (3D, e = 0.7).
   const RunConfig c = load_config(
