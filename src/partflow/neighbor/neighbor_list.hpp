@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -83,32 +84,60 @@ class NeighborList {
     range_ = list_range(p, skin);
     build_cells(p, box);
 
-    // Rows are independent: each thread collects the rows of a contiguous
-    // range of particles, and the ranges are concatenated in order, so the
-    // list does not depend on the thread count.
+    // Each thread scans the particles of a contiguous range. With at least
+    // three cells along every axis it scans, for each particle, the later
+    // particles of its own cell and the half stencil of 13 neighbour cells
+    // (4 in 2D; half_stencil_cells), which sees every pair once; a pair
+    // found from its higher-numbered particle is "backward" and is moved
+    // to the lower one's row below. Otherwise (a cell of two cells along
+    // some axis, where stencil cells coincide) it scans all 27 (9) cells
+    // and keeps the partners j > i. Either way the rows are sorted at the
+    // end, so the list is the same set of pairs in the same order whatever
+    // the stencil and the thread count.
+    const bool half = half_stencil_applies();
     const int threads = n < min_parallel_particles ? 1 : max_threads();
     if (row_parts_.size() < static_cast<std::size_t>(threads)) row_parts_.resize(static_cast<std::size_t>(threads));
-    std::vector<std::uint32_t> row_length(n, 0);
-    const auto collect_rows = [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& rows) {
-      rows.clear();
-      std::uint32_t cells_seen[27];
+    std::vector<std::uint32_t> forward_length(n, 0);
+    const auto collect_rows = [&](std::size_t begin, std::size_t end, RowPart& part) {
+      part.forward.clear();
+      part.backward.clear();
+      std::uint32_t cells[27];
       for (std::size_t i = begin; i < end; ++i) {
-        const std::size_t row_begin = rows.size();
-        const int ncells = neighbor_cells(p.position[i], box, cells_seen);
-        for (int c = 0; c < ncells; ++c) {
-          const std::uint32_t cell = cells_seen[c];
-          for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-            const std::uint32_t j = cell_particles_[s];
-            if (j <= i) continue;
-            Vec<Dim> r = p.position[j] - p.position[i];
-            double image_vx;
-            box.minimum_image(r, image_vx);
-            const double reach = p.final_radius[i] + p.final_radius[j] + skin;
-            if (dot(r, r) < reach * reach) rows.push_back(j);
+        const std::size_t row_begin = part.forward.size();
+        const auto i32 = static_cast<std::uint32_t>(i);
+        const Vec<Dim> xi = p.position[i];
+        const auto within_reach = [&](std::uint32_t j) {
+          Vec<Dim> r = p.position[j] - xi;
+          double image_vx;
+          box.minimum_image(r, image_vx);
+          const double reach = p.final_radius[i] + p.final_radius[j] + skin;  // the sum of the pair in either order
+          return dot(r, r) < reach * reach;
+        };
+        if (half) {
+          const std::uint32_t own = cell_of_[i];
+          for (std::uint32_t s = cell_start_[own]; s < cell_start_[own + 1]; ++s) {
+            const std::uint32_t j = cell_particles_[s];  // ascending within a cell
+            if (j > i32 && within_reach(j)) part.forward.push_back(j);
           }
+          const int ncells = half_stencil_cells(own, xi, box, cells);
+          for (int c = 0; c < ncells; ++c)
+            for (std::uint32_t s = cell_start_[cells[c]]; s < cell_start_[cells[c] + 1]; ++s) {
+              const std::uint32_t j = cell_particles_[s];
+              if (!within_reach(j)) continue;
+              if (j > i32)
+                part.forward.push_back(j);
+              else
+                part.backward.push_back({j, i32});
+            }
+        } else {
+          const int ncells = neighbor_cells(xi, box, cells);
+          for (int c = 0; c < ncells; ++c)
+            for (std::uint32_t s = cell_start_[cells[c]]; s < cell_start_[cells[c] + 1]; ++s) {
+              const std::uint32_t j = cell_particles_[s];
+              if (j > i32 && within_reach(j)) part.forward.push_back(j);
+            }
         }
-        std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row_begin), rows.end());
-        row_length[i] = static_cast<std::uint32_t>(rows.size() - row_begin);
+        forward_length[i] = static_cast<std::uint32_t>(part.forward.size() - row_begin);
       }
     };
     const auto chunk_begin = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
@@ -119,13 +148,32 @@ class NeighborList {
       for (int t = 0; t < threads; ++t)
         collect_rows(chunk_begin(t), chunk_begin(t + 1), row_parts_[static_cast<std::size_t>(t)]);
     }
+    // Row i: its forward partners, then the backward pairs whose lower particle is i.
     std::vector<std::uint32_t> new_row_start(n + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) new_row_start[i + 1] = new_row_start[i] + row_length[i];
+    for (std::size_t i = 0; i < n; ++i) new_row_start[i + 1] = forward_length[i];
+    for (int t = 0; t < threads; ++t)
+      for (const auto& b : row_parts_[static_cast<std::size_t>(t)].backward) ++new_row_start[b.first + 1];
+    for (std::size_t i = 0; i < n; ++i) new_row_start[i + 1] += new_row_start[i];
     std::vector<std::uint32_t> new_partner(new_row_start[n]);
-    for (int t = 0; t < threads; ++t) {
-      const auto& rows = row_parts_[static_cast<std::size_t>(t)];
-      std::copy(rows.begin(), rows.end(), new_partner.begin() + new_row_start[chunk_begin(t)]);
+    const auto place_forward = [&](int t) {
+      const auto& rows = row_parts_[static_cast<std::size_t>(t)].forward;
+      std::size_t from = 0;
+      for (std::size_t i = chunk_begin(t); i < chunk_begin(t + 1); ++i) {
+        std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>(from), forward_length[i],
+                    new_partner.begin() + new_row_start[i]);
+        from += forward_length[i];
+      }
+    };
+    for (int t = 0; t < threads; ++t) place_forward(t);
+    if (half) {
+      for (std::size_t i = 0; i < n; ++i) forward_length[i] += new_row_start[i];  // next free slot of row i
+      for (int t = 0; t < threads; ++t)
+        for (const auto& b : row_parts_[static_cast<std::size_t>(t)].backward)
+          new_partner[forward_length[b.first]++] = b.partner;
     }
+    parallel_for(n, min_parallel_particles, [&](std::size_t i) {
+      std::sort(new_partner.begin() + new_row_start[i], new_partner.begin() + new_row_start[i + 1]);
+    });
 
     // Carry history over: both rows are sorted, so a merge finds survivors.
     std::vector<ContactHistory<Dim>> new_history(new_partner.size());
@@ -269,7 +317,17 @@ class NeighborList {
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_particles_;
   std::vector<std::uint32_t> cell_of_;
-  std::vector<std::vector<std::uint32_t>> row_parts_;  // per thread, reused across builds
+  /// What one thread's scan collected: the forward partners (j > i) of
+  /// its particles, row after row, and the pairs it found from their
+  /// higher-numbered particle (half stencil only).
+  struct BackwardPair {
+    std::uint32_t first, partner;  // first < partner
+  };
+  struct RowPart {
+    std::vector<std::uint32_t> forward;
+    std::vector<BackwardPair> backward;
+  };
+  std::vector<RowPart> row_parts_;  // per thread, reused across builds
   std::array<int, Dim> ncell_{};
   Vec<Dim> cell_size_{};
   double range_ = 0.0;
@@ -335,6 +393,61 @@ class NeighborList {
         }
       }
     }
+    return count;
+  }
+
+  /// The half stencil sees every pair once only if no two of its cells
+  /// coincide, i.e. with at least three cells along every axis.
+  bool half_stencil_applies() const {
+    for (int a = 0; a < Dim; ++a)
+      if (ncell_[a] < 3) return false;
+    return true;
+  }
+
+  /// The half stencil of the particle at x in cell `own` (its bin): the
+  /// neighbour cells later in (z, y, x) order, i.e. in 3D the 9 cells of
+  /// the slab dz = +1, the 3 of the row dy = +1 in the slab dz = 0 and the
+  /// cell dx = +1 (13 of 26); in 2D the 3 cells of the row dy = +1 and the
+  /// cell dx = +1 (4 of 8). Of a pair in different slabs only the particle
+  /// in the lower slab scans the other's, of a pair in one slab and
+  /// different rows the one in the lower row, of a pair in one row the one
+  /// in the column to the left, so each pair is seen once. Rows beyond the
+  /// y boundary are seen through the moving image layer as in
+  /// neighbor_cells: their three columns centred on x shifted by the
+  /// Lees-Edwards offset; that is why a slab or row is always taken whole
+  /// (all three columns) and the x direction decides only within a row,
+  /// which no boundary shifts. Requires half_stencil_applies().
+  int half_stencil_cells(std::uint32_t own, const Vec<Dim>& x, const LeesEdwardsBox<Dim>& box,
+                         std::uint32_t* out) const {
+    std::array<int, Dim> o;
+    std::uint32_t rest = own;
+    for (int a = 0; a < Dim; ++a) {
+      o[a] = static_cast<int>(rest % static_cast<std::uint32_t>(ncell_[a]));
+      rest /= static_cast<std::uint32_t>(ncell_[a]);
+    }
+    int count = 0;
+    // Three columns of the row cy + dy in the slab cz + dz (dz = 0 in 2D).
+    const auto whole_row = [&](int dy, int dz) {
+      const int row = o[1] + dy;
+      int cx = o[0];
+      if (row < 0 || row >= ncell_[1]) {
+        const double xs = row < 0 ? x[0] + box.lees_edwards_offset() : x[0] - box.lees_edwards_offset();
+        cx = cell_coord(LeesEdwardsBox<Dim>::wrap_periodic(xs, box.length(0)), 0);
+      }
+      std::array<int, Dim> c;
+      c[1] = wrap_index(row, ncell_[1]);
+      if constexpr (Dim == 3) c[2] = wrap_index(o[2] + dz, ncell_[2]);
+      for (int dx = -1; dx <= 1; ++dx) {
+        c[0] = wrap_index(cx + dx, ncell_[0]);
+        out[count++] = cell_index(c);
+      }
+    };
+    if constexpr (Dim == 3)
+      for (int dy = -1; dy <= 1; ++dy) whole_row(dy, 1);
+    whole_row(1, 0);
+    std::array<int, Dim> c = o;
+    c[0] = wrap_index(o[0] + 1, ncell_[0]);
+    out[count++] = cell_index(c);
     return count;
   }
 
