@@ -66,8 +66,8 @@ inline std::vector<BadInput> bad_inputs() {
       BadInput{base, {"run.initial=file"}, {"run.initial_file", "required"}},
       BadInput{base, {"system.aspect=[1,2,3]"}, {"system.aspect", "2D cell needs 2"}},
       BadInput{base, {"contact.friction_limit=coulomb"}, {"contact.friction_limit", "\"elastic\", \"total\""}},
-      BadInput{base, {"run.force_kernel=avx512"},
-               {"run.force_kernel", "\"avx512\"", "\"automatic\", \"scalar\", \"simd\""}},
+      BadInput{
+          base, {"run.force_kernel=avx512"}, {"run.force_kernel", "\"avx512\"", "\"automatic\", \"scalar\", \"simd\""}},
       BadInput{base, {"frictionless"}, {"--set frictionless", "section.key=value"}},
       // Regressions found by fuzz/config_fuzzer.cpp (toml++ UB on non-ASCII input).
       BadInput{std::string(base) + "\xEF\xBB\xBF[run]\n", {}, {"case.toml:8:", "non-ASCII"}},
