@@ -67,7 +67,9 @@ find_library(FFTW3_MPI_LIBRARY fftw3_mpi)
 if(PARTFLOW_MPI AND MPI_C_FOUND AND FFTW3_MPI_LIBRARY)
   add_executable(partflow_dns_mpi_tests unit/dns/mpi_dnsmpitest.cpp)
   target_link_libraries(partflow_dns_mpi_tests PRIVATE partflow_dns GTest::gtest)
-  set(_dns_mpi_env OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  # yield_when_idle: a rank waiting for a starved neighbour gives its core away (CI: 2 ranks beside other tests).
+  set(_dns_mpi_env OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+                   OMPI_MCA_mpi_yield_when_idle=1)
   add_test(NAME dns_mpi.one_vs_two_ranks
            COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe -np 2 $<TARGET_FILE:partflow_dns_mpi_tests>)
   # The command line refuses slabs thinner than the ghost width (8 planes on 2 ranks) with exit 2,
@@ -77,6 +79,7 @@ if(PARTFLOW_MPI AND MPI_C_FOUND AND FFTW3_MPI_LIBRARY)
            COMMAND sh -c "out=$(\"$0\" --oversubscribe -np 2 \"$1\" dns \"$2\" --out \"$3\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && [ ! -e \"$3\" ] && echo \"$out\" | grep -q 'cannot be split into z-slabs over 2 MPI ranks'"
                    ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:partflow> ${CMAKE_CURRENT_BINARY_DIR}/dns_mpi_thin.toml
                    ${CMAKE_CURRENT_BINARY_DIR}/dns_mpi_thin_out)
+  # About 15 s of CPU; the long timeout is for a saturated machine (nice 19 on a busy 2-core box: > 300 s).
   set_tests_properties(dns_mpi.one_vs_two_ranks dns_mpi.cli_refuses_thin_slabs
-                       PROPERTIES LABELS dns TIMEOUT 300 ENVIRONMENT "${_dns_mpi_env}")
+                       PROPERTIES LABELS dns TIMEOUT 900 ENVIRONMENT "${_dns_mpi_env}")
 endif()
