@@ -533,8 +533,13 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel)
                 Fs = np.array([r["F"] for r in base])
                 sn = base[0]["schiller_naumann"]
                 e1, e2 = extrapolate_in_L(Ls, Fs, 1.0), extrapolate_in_L(Ls, Fs, 2.0)
+                txt = ""
+                if len(Ls) >= 3:  # F(L) = F_inf + C L^-p through three boxes: the fit in h with h = 1/L
+                    e3 = extrapolate_in_h(list(Ls), Fs)
+                    if "p" in e3:
+                        txt = f"; three boxes: p = {e3['p']:.2f}, F_inf = {e3['inf']:.4g} ({_pct(e3['inf'], sn)})"
                 w(f"- Re = {re:g}: two largest boxes extrapolated with F_inf + C L^-p: p = 1: {e1:.4g} "
-                  f"({_pct(e1, sn)}), p = 2: {e2:.4g} ({_pct(e2, sn)}).")
+                  f"({_pct(e1, sn)}), p = 2: {e2:.4g} ({_pct(e2, sn)}){txt}.")
         w("")
     return "\n".join(L) + "\n"
 
