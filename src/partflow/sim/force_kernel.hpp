@@ -13,7 +13,18 @@ enum class ForceKernel {
   simd,       // the Highway pass even on the portable fallback target (for tests)
 };
 
-/// "automatic", "scalar" or "simd".
-const char* to_string(ForceKernel k);
+/// "automatic", "scalar" or "simd". Inline, so that the configuration's
+/// readers (io/, and the fuzz targets built from them) need no kernel code.
+constexpr const char* to_string(ForceKernel k) {
+  switch (k) {
+    case ForceKernel::automatic:
+      return "automatic";
+    case ForceKernel::scalar:
+      return "scalar";
+    case ForceKernel::simd:
+      return "simd";
+  }
+  return "?";
+}
 
 }  // namespace partflow

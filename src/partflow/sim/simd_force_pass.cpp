@@ -467,18 +467,6 @@ const char* simd_target_name() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
 bool simd_target_is_vector() { return HWY_DYNAMIC_DISPATCH(TargetIsVector)(); }
 bool simd_target_is_preferred() { return HWY_DYNAMIC_DISPATCH(TargetIsPreferred)(); }
 
-const char* to_string(ForceKernel k) {
-  switch (k) {
-    case ForceKernel::automatic:
-      return "automatic";
-    case ForceKernel::scalar:
-      return "scalar";
-    case ForceKernel::simd:
-      return "simd";
-  }
-  return "?";
-}
-
 namespace {
 
 // Every option of the law and of the kernel's inputs is named here by a
