@@ -229,8 +229,7 @@ RESOLUTION_COLUMNS = ["phi", "re_m", "cells_per_diameter", "F", "kf_W2", "b_par"
 def _summary_row(path, phi, re):
     j = json.load(open(path))
     return dict(phi=phi, re_m=re, cells_per_diameter=j["derived"]["cells_per_diameter"], F=_s(j, "drag"),
-                kf_W2=_s(j, "k_f_over_W2"), b_par=j["slip_frame"]["b_par"]["mean"] if isinstance(
-                    j["slip_frame"]["b_par"], dict) else j["slip_frame"]["b_par"],
+                kf_W2=_s(j, "k_f_over_W2"), b_par=_s(j, "slip_frame.b_par"),
                 diss_over_pi=_s(j, "budget_dissipation_over_pi"), slides_kf_W2=j["reference"]["slides_kf_over_W2"],
                 slides_b_par=j["reference"]["slides_b11"], commit=j.get("build", {}).get("git_commit", "unknown"))
 
@@ -300,8 +299,7 @@ def extrapolate_in_h(dx, values):
     f = np.asarray(values, float)
     order = np.argsort(h)
     h, f = h[order], f[order]
-    out = {"p1": f[0] + (f[0] - f[1]) / (h[1] / h[0] - 1.0),
-           "p2": f[0] + (f[0] - f[1]) / ((h[1] / h[0]) ** 2 - 1.0)}
+    out = {"p%d" % p: richardson([f[0]], [f[1]], 1.0 / h[0], 1.0 / h[1], p)[0] for p in (1, 2)}
     if len(f) >= 3 and (f[1] - f[0]) * (f[2] - f[1]) > 0:
         r = (f[2] - f[1]) / (f[1] - f[0])
         # h ratios are 2 (10 -> 20) and 1.5 (20 -> 30): solve r = (h2^p - h1^p)/(h1^p - h0^p) for p by bisection
