@@ -197,6 +197,8 @@ nlohmann::json to_json(const Sample& s) {
           {"dissipation", s.dissipation},
           {"pi_drag", s.pi_drag},
           {"pi_work", s.pi_work},
+          {"volume_mean", s.volume_mean},
+          {"pi_work_all_nodes", s.pi_work_all_nodes},
           {"ib_power", s.ib_power},
           {"grid_dissipation", s.grid_dissipation},
           {"surface_slip", s.surface_slip}};
@@ -220,6 +222,10 @@ Sample sample_from(const nlohmann::json& j) {
   j.at("dissipation").get_to(s.dissipation);
   j.at("pi_drag").get_to(s.pi_drag);
   j.at("pi_work").get_to(s.pi_work);
+  if (j.contains("volume_mean")) {  // checkpoints written before session 5 lack them
+    j.at("volume_mean").get_to(s.volume_mean);
+    j.at("pi_work_all_nodes").get_to(s.pi_work_all_nodes);
+  }
   j.at("ib_power").get_to(s.ib_power);
   j.at("grid_dissipation").get_to(s.grid_dissipation);
   j.at("surface_slip").get_to(s.surface_slip);
@@ -483,6 +489,7 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
   for (int a = 0; a < 3; ++a) {
     j["mean_pressure_gradient"][axes[a]] = stat([a](const Sample& s) { return s.gradient[a]; });
     j["superficial_velocity"][axes[a]] = stat([a](const Sample& s) { return s.superficial[a]; });
+    j["volume_mean_velocity"][axes[a]] = stat([a](const Sample& s) { return s.volume_mean[a]; });
     j["fluid_mean_velocity"][axes[a]] = stat([a](const Sample& s) { return s.fluid_mean[a]; });
     for (int b = a; b < 3; ++b) {
       const std::string key = std::string(axes[a]) + axes[b];
@@ -503,7 +510,8 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
   j["ib_power"] = stat([](const Sample& s) { return s.ib_power; });
   j["grid_dissipation"] = stat([](const Sample& s) { return s.grid_dissipation; });
   j["discrete_budget_residual"] = stat([](const Sample& s) {
-    return s.grid_dissipation != 0 ? (s.pi_work + s.ib_power - s.grid_dissipation) / s.grid_dissipation : 0.0;
+    return s.grid_dissipation != 0 ? (s.pi_work_all_nodes + s.ib_power - s.grid_dissipation) / s.grid_dissipation
+                                   : 0.0;
   });
   j["budget_dissipation_over_pi"] =
       stat([](const Sample& s) { return s.pi_drag != 0 ? s.dissipation / s.pi_drag : 0.0; });

@@ -39,6 +39,7 @@ Solver::Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSett
       if (std::abs(grid_.length(a) - spheres_.box) > 1e-9 * spheres_.box)
         throw std::invalid_argument("the sphere box and the grid box differ");
   force_.assign(spheres_.centres.size(), {0, 0, 0});
+  if (!spheres_.centres.empty()) fluid_fraction_ = 1.0 - spheres_.solid_fraction();
   build_forcing();
 }
 
@@ -145,7 +146,6 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       for (std::size_t n = b; n < e; ++n) r[n] = nu * scratch_[n];
     }
   }
-  const double cells = static_cast<double>(grid_.cells());
   const double cell_volume = grid_.h * grid_.h * grid_.h;
   for (int c = 0; c < 3; ++c) {
     Field& a = work_.c[c];
@@ -177,28 +177,21 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       // shift adds -s to every mirrored desired value, since the weights sum to 1).
       const auto& forced = forced_[c];
       desired_.resize(forced.size());
-      double sum_desired = 0.0;
-      std::size_t mirrored = 0;
       for (std::size_t m = 0; m < forced.size(); ++m) {
         double v = 0.0;
-        if (forced[m].mirrored) {
+        if (forced[m].mirrored)
           for (int q = 0; q < 8; ++q) v -= forced[m].weight[q] * a[forced[m].stencil[q]];
-          ++mirrored;
-        }
         desired_[m] = v;
-        sum_desired += v;
       }
       double shift = 0.0;
       if (settings_.hold_mean) {
-        // Volume-mean momentum after forcing = target: sum_fluid (a + s) + sum_mirrored (d - s) = U N.
+        // Superficial velocity after forcing = target (header): (1 - phi) sum_fluid (a + s) / N_f = U.
         double sum_fluid = 0.0;
         const auto& mask = fluid_[c];
         for (std::size_t n = b; n < e; ++n) sum_fluid += mask[n] ? a[n] : 0.0;
-        // Sums over the whole box: each rank's part, added in rank order (parallel.hpp).
-        double part[3] = {sum_fluid, sum_desired, static_cast<double>(mirrored)};
-        comm_.sum(part, 3);
-        const double free_nodes = static_cast<double>(fluid_count_[c]) - part[2];
-        shift = (settings_.target_mean[c] * cells - part[0] - part[1]) / free_nodes;
+        sum_fluid = comm_.sum(sum_fluid);  // each rank's part, added in rank order (parallel.hpp)
+        const double fluid_nodes = static_cast<double>(fluid_count_[c]);
+        shift = (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - sum_fluid) / fluid_nodes;
       } else if (pass == 0) {
         shift = adt * settings_.fixed_gradient[c];
       }
@@ -216,6 +209,23 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
     comm_.exchange(grid_, work_);                    // the forced nodes next to the slab boundary enter the divergence
     project(grid_, poisson_, work_, scratch_, adt);  // phi's ghosts are refreshed by the solve
     comm_.exchange(grid_, work_);                    // for the next pass or substage (and u_ after the step)
+    if (settings_.hold_mean) {
+      // The projection moved momentum between solid and fluid nodes, so the superficial velocity is
+      // off its target by a small amount; a uniform velocity delta (divergence free: the projection
+      // stands) puts it back exactly, and is part of the mean pressure gradient of the substage. The
+      // solid nodes' share of it is removed, and counted in the force, by the next forcing.
+      for (int c = 0; c < 3; ++c) {
+        Field& a = work_.c[c];
+        const auto& mask = fluid_[c];
+        double sum_fluid = 0.0;
+        for (std::size_t n = b; n < e; ++n) sum_fluid += mask[n] ? a[n] : 0.0;
+        sum_fluid = comm_.sum(sum_fluid);
+        const double fluid_nodes = static_cast<double>(fluid_count_[c]);
+        const double delta = (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - sum_fluid) / fluid_nodes;
+        for (double& x : a) x += delta;  // ghost planes included: they stay current
+        g_step_[c] += alpha * delta / adt;
+      }
+    }
     // RK-weighted like g: sum_s alpha_s p_s is the pressure that balances the step's weighted
     // right-hand side at the fluid nodes (the substages' p_s and g_s differ at steady state,
     // because each projection moves momentum between solid and fluid nodes).
@@ -231,6 +241,17 @@ std::array<double, 3> Solver::volume_mean() const {
     double s = 0.0;
     for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) s += u_.c[c][n];
     m[c] = comm_.sum(s) / static_cast<double>(grid_.cells());
+  }
+  return m;
+}
+
+std::array<double, 3> Solver::superficial_velocity() const {
+  std::array<double, 3> m{};
+  for (int c = 0; c < 3; ++c) {
+    double s = 0.0;
+    const auto& mask = fluid_[c];
+    for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) s += mask[n] ? u_.c[c][n] : 0.0;
+    m[c] = fluid_fraction_ * comm_.sum(s) / static_cast<double>(fluid_count_[c]);
   }
   return m;
 }

@@ -23,11 +23,17 @@
 // total force including the mean-pressure-gradient part (docs/dns.md).
 //
 // Mean-flow controller (Tenneti et al. 2011 eq 9-10 in spirit): at every
-// substage g is chosen so that after forcing the volume-averaged momentum
-// (the superficial velocity U = (1 - phi) <u>_f for fixed particles) equals
-// its target exactly: g balances the current IB force per unit volume plus
-// the one-step correction (U_target - U)/(alpha dt). The projection keeps the
-// mean (periodic gradients sum to zero), so U is held to round-off.
+// substage g is chosen so that after forcing the superficial velocity
+// U = (1 - phi) <u>_f equals its target, <u>_f the mean of u over the fluid
+// nodes of each component (the fluid-phase mean of TGS11 eq 12): g balances the
+// current IB force per unit volume plus the one-step correction. The volume
+// mean of u over all nodes is not U: the mirror values on the solid nodes of
+// the band point against the flow, so holding the volume mean (as before
+// session 5) let the fluid carry 1-9% more flux than U at D/dx = 10-20 and
+// biased F high by the same factor at first order (docs/validation/prdns.md,
+// rung 5). The projection moves momentum between solid and fluid nodes, so U
+// after the step differs from the target by a small steady amount; the
+// statistics normalise with the measured U.
 #pragma once
 
 #include <array>
@@ -50,7 +56,7 @@ struct SolverSettings {
   double rho = 1.0;                               // fluid density rho_f
   bool convection = true;                         // off: unsteady Stokes equations
   bool hold_mean = true;                          // controller on; off: g = fixed_gradient
-  std::array<double, 3> target_mean{0, 0, 0};     // target superficial velocity U (volume mean of u)
+  std::array<double, 3> target_mean{0, 0, 0};     // target superficial velocity U = (1 - phi) <u>_f
   std::array<double, 3> fixed_gradient{0, 0, 0};  // g when hold_mean is off
   ImmersedBoundary ib = ImmersedBoundary::mirror;
   double cfl = 0.5;              // dt <= cfl h / max(|u|+|v|+|w|)
@@ -95,8 +101,10 @@ class Solver {
   /// Hydrodynamic force on each particle over the last step (N), total including the mean-pressure part
   /// (summed over the ranks: the same on every rank).
   const std::vector<std::array<double, 3>>& particle_forces() const { return force_; }
-  /// Volume mean of u (the superficial velocity for fixed particles).
+  /// Volume mean of u over all nodes, solid ones included (what the mean gradient g works on).
   std::array<double, 3> volume_mean() const;
+  /// Superficial velocity U = (1 - phi) <u>_f, <u>_f the mean over each component's fluid nodes.
+  std::array<double, 3> superficial_velocity() const;
   /// Largest |u| over solid nodes after the step (no-slip error; particle velocity is 0).
   double max_solid_velocity() const;
   const std::array<std::vector<ForcedNode>, 3>& forced_nodes() const { return forced_; }
@@ -123,6 +131,7 @@ class Solver {
   std::array<std::vector<ForcedNode>, 3> forced_;
   std::array<std::vector<std::uint8_t>, 3> fluid_;
   std::array<std::size_t, 3> fluid_count_{};
+  double fluid_fraction_ = 1.0;  // 1 - phi of the assembly
   std::array<double, 3> g_step_{};
   std::vector<std::array<double, 3>> force_;
   std::vector<double> desired_;

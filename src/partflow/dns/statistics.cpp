@@ -94,7 +94,8 @@ Sample FlowStatistics::measure(const Solver& s) const {
   Sample out;
   out.time = s.time();
   out.gradient = s.mean_gradient();
-  out.superficial = s.volume_mean();
+  out.superficial = s.superficial_velocity();
+  out.volume_mean = s.volume_mean();
   const double U = std::sqrt(out.superficial[0] * out.superficial[0] + out.superficial[1] * out.superficial[1] +
                              out.superficial[2] * out.superficial[2]);
   const double mu = set.rho * set.nu;
@@ -227,6 +228,8 @@ Sample FlowStatistics::measure(const Solver& s) const {
   out.pi_drag = 18.0 * phi * mu * out.drag_mean * U * U / (D * D);
   out.pi_work = set.rho * (out.gradient[0] * out.superficial[0] + out.gradient[1] * out.superficial[1] +
                            out.gradient[2] * out.superficial[2]);
+  out.pi_work_all_nodes = set.rho * (out.gradient[0] * out.volume_mean[0] + out.gradient[1] * out.volume_mean[1] +
+                                     out.gradient[2] * out.volume_mean[2]);
   double slip = 0.0;
   for (const auto& x : surface_points_) {
     if (!owns_point(g, x)) continue;  // another rank's (its stencils reach one plane beyond: in the ghosts)

@@ -33,7 +33,8 @@ struct Sample {
   std::vector<double> drag;          // F of each particle (component along the mean flow)
   double drag_mean = 0.0;            // mean of `drag`
   std::array<double, 3> gradient{};  // g = -grad<P>/rho_f (per unit mass)
-  std::array<double, 3> superficial{};
+  std::array<double, 3> superficial{};  // U = (1 - phi) <u>_f over the fluid nodes (Solver::superficial_velocity)
+  std::array<double, 3> volume_mean{};  // mean of u over all nodes: what g works on in the discrete budget
   std::array<double, 3> fluid_mean{};  // <u>_f over fluid centres
   double k_f = 0.0;
   std::array<std::array<double, 3>, 3> reynolds{};         // R_ij
@@ -43,7 +44,8 @@ struct Sample {
   std::array<std::array<double, 3>, 3> slip_anisotropy{};  // b_ab in the slip frame
   double dissipation = 0.0;                                // per unit volume
   double pi_drag = 0.0;                                    // 18 phi mu F U^2 / D^2
-  double pi_work = 0.0;                                    // rho g.U
+  double pi_work = 0.0;                                    // rho g.U (work on the fluid phase)
+  double pi_work_all_nodes = 0.0;                          // rho g.volume_mean (the discrete budget's)
   double ib_power = 0.0;          // rho <u . f_IB> per unit volume (negative: the IB removes energy)
   double grid_dissipation = 0.0;  // mu <grad_h u : grad_h u> over all nodes
   double surface_slip = 0.0;      // max |u| at points on the sphere surfaces / U

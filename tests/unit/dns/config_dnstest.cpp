@@ -116,7 +116,8 @@ TEST(DnsCli, RunsTheDefaultCaseAndWritesSummaryAndFields) {
   const auto s = nlohmann::json::parse(in);
   EXPECT_TRUE(s["complete"].get<bool>());
   EXPECT_TRUE(s["steady"].get<bool>());
-  EXPECT_NEAR(s["drag"]["mean"].get<double>(), s["reference"]["zick_homsy_1982"].get<double>() * 1.068, 0.02);
+  // docs/validation/prdns.md rung 5: +2.6% at D/dx = 10 (phi = 0.125).
+  EXPECT_NEAR(s["drag"]["mean"].get<double>(), s["reference"]["zick_homsy_1982"].get<double>() * 1.026, 0.02);
   EXPECT_TRUE(fs::exists(out / "fields.h5"));
   EXPECT_TRUE(fs::exists(out / "fields.xdmf"));
   EXPECT_TRUE(fs::exists(out / "timeseries.csv"));

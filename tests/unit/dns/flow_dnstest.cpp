@@ -176,10 +176,15 @@ TEST(DnsController, HoldsTheMeanFlowThroughASphereAndBalancesItsForce) {
   s.convection = false;
   s.target_mean = {0.01, 0.0, 0.0};
   Solver solver(g, single_sphere(D, L), s);
+  // The controlled quantity is the superficial velocity (1 - phi) <u>_f over the fluid nodes, not
+  // the volume mean over all nodes: the mirror values on the solid nodes point against the flow, so
+  // holding the volume mean (the controller before session 5) left the fluid flux 7% above the
+  // target here (D/dx = 7.5). The projection after the forcing moves it by a small steady amount.
   for (int n = 0; n < 400; ++n) {
     solver.step(solver.stable_dt());
-    EXPECT_NEAR(solver.volume_mean()[0], 0.01, 1e-15);
+    if (n >= 200) EXPECT_NEAR(solver.superficial_velocity()[0] / 0.01, 1.0, 2e-3) << "step " << n;
   }
+  EXPECT_LT(solver.volume_mean()[0], 0.0099);  // the band's reversed values: not the controlled mean
   // At steady state the force on the sphere balances the mean pressure gradient over the box:
   // F_total = rho g L^3 (Newton's third law for the fluid in the periodic cell).
   EXPECT_NEAR(solver.particle_forces()[0][0] / (s.rho * solver.mean_gradient()[0] * L * L * L), 1.0, 1e-6);

@@ -127,8 +127,10 @@ double max_difference(const nlohmann::json& a, const nlohmann::json& b, double f
         return 1.0;
       }
       std::string w;
-      const double e =
-          max_difference(value, b[key], key == "stderr" ? std::max(group, scale) : group, w, path + "/" + key);
+      // A relative difference (x / y - 1, dimensionless, near 0) carries the absolute round-off of x / y:
+      // compared against 1, not against itself.
+      const double against = key == "stderr" ? std::max(group, scale) : key == "relative_difference" ? 1.0 : group;
+      const double e = max_difference(value, b[key], against, w, path + "/" + key);
       if (e > d) d = e, where = w;
     }
   } else if (a.is_array()) {
