@@ -510,8 +510,7 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
   j["ib_power"] = stat([](const Sample& s) { return s.ib_power; });
   j["grid_dissipation"] = stat([](const Sample& s) { return s.grid_dissipation; });
   j["discrete_budget_residual"] = stat([](const Sample& s) {
-    return s.grid_dissipation != 0 ? (s.pi_work_all_nodes + s.ib_power - s.grid_dissipation) / s.grid_dissipation
-                                   : 0.0;
+    return s.grid_dissipation != 0 ? (s.pi_work_all_nodes + s.ib_power - s.grid_dissipation) / s.grid_dissipation : 0.0;
   });
   j["budget_dissipation_over_pi"] =
       stat([](const Sample& s) { return s.pi_drag != 0 ? s.dissipation / s.pi_drag : 0.0; });

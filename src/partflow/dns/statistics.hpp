@@ -30,12 +30,12 @@ namespace partflow::dns {
 
 struct Sample {
   double time = 0.0;
-  std::vector<double> drag;          // F of each particle (component along the mean flow)
-  double drag_mean = 0.0;            // mean of `drag`
-  std::array<double, 3> gradient{};  // g = -grad<P>/rho_f (per unit mass)
+  std::vector<double> drag;             // F of each particle (component along the mean flow)
+  double drag_mean = 0.0;               // mean of `drag`
+  std::array<double, 3> gradient{};     // g = -grad<P>/rho_f (per unit mass)
   std::array<double, 3> superficial{};  // U = (1 - phi) <u>_f over the fluid nodes (Solver::superficial_velocity)
   std::array<double, 3> volume_mean{};  // mean of u over all nodes: what g works on in the discrete budget
-  std::array<double, 3> fluid_mean{};  // <u>_f over fluid centres
+  std::array<double, 3> fluid_mean{};   // <u>_f over fluid centres
   double k_f = 0.0;
   std::array<std::array<double, 3>, 3> reynolds{};         // R_ij
   std::array<std::array<double, 3>, 3> anisotropy{};       // b_ij

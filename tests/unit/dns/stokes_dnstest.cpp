@@ -43,7 +43,8 @@ const SteadyState& stokes_sc(double phi, int cells_per_diameter, const char* ib 
   }
   std::printf("phi = %.3f, D/dx = %.2f (%s): K = %.4f, dissipation/Pi = %.4f, budget residual %.2e, steady %d\n", phi,
               s.cells_per_diameter, ib, s.last.drag_mean, s.last.dissipation / s.last.pi_drag,
-              (s.last.pi_work_all_nodes + s.last.ib_power - s.last.grid_dissipation) / s.last.grid_dissipation, s.steady);
+              (s.last.pi_work_all_nodes + s.last.ib_power - s.last.grid_dissipation) / s.last.grid_dissipation,
+              s.steady);
   return cache.emplace(key, s).first->second;
 }
 
