@@ -85,6 +85,9 @@ inline std::vector<BadInput> bad_inputs() {
       BadInput{base, {"run.steps=2e12"}, {"run.steps", "1 <= steps <= 1e12"}},
       // Starts: a file only with initial = "file", and keys the file sets are refused.
       BadInput{base, {"run.initial_file=start.csv"}, {"run.initial_file", "only read with run.initial = \"file\""}},
+      BadInput{base,
+               {"run.initial_max_overlap=0.1"},
+               {"run.initial_max_overlap", "0.1", "only used with run.initial = \"file\""}},
       BadInput{base, {"run.initial=file", "run.initial_file=start.csv"}, {"system.box", "required", "from CSV"}},
       BadInput{std::string(base) + "[run]\ninitial = \"file\"\ninitial_file = \"run.h5\"\n",
                {},

@@ -203,6 +203,10 @@ void file_start_takes_particles_from_the_file(const Reader& r, const RunConfig& 
   if (!file && !c.run.initial_file.empty())
     r.fail("run.initial_file",
            "is only read with run.initial = \"file\" (initial is \"" + std::string(to_string(c.run.initial)) + "\")");
+  if (!file && c.run.initial_max_overlap)
+    r.fail("run.initial_max_overlap", "value " + text_of(*c.run.initial_max_overlap) +
+                                          " is only used with run.initial = \"file\" (initial is \"" +
+                                          std::string(to_string(c.run.initial)) + "\"): leave it out");
   if (!file) return;
   if (c.run.initial_file.empty())
     r.fail("run.initial_file", "is required with initial = \"file\" (a CSV file or a partflow HDF5 snapshot)");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "../bad_inputs.hpp"
 #include "partflow/io/config.hpp"
@@ -94,15 +95,16 @@ TEST(RunPlan, InitialOverlapLimitFollowsTheStiffness) {
     const double expected = integrated_peak_overlap(plan, n, c.system.diameter, c.shear_rate);
     EXPECT_NEAR(binary_collision_overlap(plan), expected, 1e-3 * expected) << sets.back();
   }
-  const auto limit = [](std::vector<std::string> sets) {
-    const RunConfig c = load_config(base, "case.toml", sets);
+  const auto limit = [](std::vector<std::string> sets, std::optional<double> given = {}) {
+    RunConfig c = load_config(base, "case.toml", sets);
+    c.run.initial_max_overlap = given;  // the key itself is only accepted with a file start
     return initial_overlap_limit(c, derive_plan(c, mean_particle_mass(c)));
   };
   // Linear: 40 B / sqrt(2), within [0.05, 0.5].
   EXPECT_NEAR(limit({"contact.B=0.005"}), 40.0 * 0.005 / std::sqrt(2.0), 1e-12);
-  EXPECT_EQ(limit({"contact.B=0.0005"}), 0.05);                               // stiff: the floor
-  EXPECT_EQ(limit({"contact.B=0.05"}), 0.5);                                  // soft: the blow-up threshold
-  EXPECT_EQ(limit({"contact.B=0.005", "run.initial_max_overlap=0.3"}), 0.3);  // the key, when given
+  EXPECT_EQ(limit({"contact.B=0.0005"}), 0.05);     // stiff: the floor
+  EXPECT_EQ(limit({"contact.B=0.05"}), 0.5);        // soft: the blow-up threshold
+  EXPECT_EQ(limit({"contact.B=0.005"}, 0.3), 0.3);  // the key, when given
 }
 
 }  // namespace
