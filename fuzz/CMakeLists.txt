@@ -12,7 +12,7 @@ function(partflow_fuzz_settings target)
   target_compile_definitions(${target} PRIVATE TOML_HEADER_ONLY=1)
   target_compile_options(${target} PRIVATE ${PARTFLOW_FUZZ_FLAGS})
   target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES}
-                                          PkgConfig::FFTW3)
+                                          PkgConfig::FFTW3 hwy::hwy)
 endfunction()
 
 # Sources shared by the targets, as object libraries (instrumented: -fsanitize=fuzzer compiles as fuzzer-no-link).

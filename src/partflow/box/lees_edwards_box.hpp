@@ -55,6 +55,15 @@ class LeesEdwardsBox {
   /// v_x by -gammadot L_y; crossing the bottom, the opposite.
   void wrap(Vec<Dim>& x, Vec<Dim>& v) const {
     const double ly = lengths_[1];
+    if (!(x[1] >= -ly && x[1] < 2.0 * ly)) {
+      // More than one layer away (only a diverging run or a damaged state gets here; NaN too):
+      // all layers at once, so that the loops below cannot run for ages.
+      const double layers = std::floor(x[1] / ly);
+      x[1] = std::fmod(x[1], ly);  // exact, where x - layers ly loses the digits that matter
+      if (x[1] < 0.0) x[1] += ly;
+      x[0] -= layers * offset_;
+      v[0] -= layers * image_velocity();
+    }
     while (x[1] >= ly) {
       x[1] -= ly;
       x[0] -= offset_;

@@ -62,6 +62,16 @@ class Sampler {
   }
   void load(ByteReader& r) {
     series_.load(r);
+    // The columns are created by the first sample, so a damaged name or kind would load and only
+    // fail in the summary; the schema is what append_sample writes for any sample.
+    if (!series_.names.empty()) {
+      TimeSeries schema;
+      InstantSample<Dim> any;
+      // The one optional column (a pressure-controlled cell): its presence is the loaded series' own.
+      any.height_controlled = series_.column("pressure_control.solid_fraction") != nullptr;
+      append_sample(schema, 0, any, ContactEvents{}, 1.0, 1, 0.0, scales_);
+      if (schema.names != series_.names || schema.kinds != series_.kinds) r.fail("time series columns");
+    }
     distributions_.load(r);
     last_sample_step_ = r.value<std::int64_t>();
   }

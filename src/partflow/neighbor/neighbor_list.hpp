@@ -334,8 +334,11 @@ class NeighborList {
   double build_time_ = 0.0;
 
   int cell_coord(double x, int axis) const {
-    int c = static_cast<int>(x / cell_size_[axis]);
-    return std::clamp(c, 0, ncell_[axis] - 1);
+    // Clamped before the conversion: a diverging state (or NaN) must not overflow the int.
+    const double c = x / cell_size_[axis];
+    if (!(c >= 0.0)) return 0;
+    if (c >= static_cast<double>(ncell_[axis] - 1)) return ncell_[axis] - 1;
+    return static_cast<int>(c);
   }
   static int wrap_index(int c, int n) { return ((c % n) + n) % n; }
 

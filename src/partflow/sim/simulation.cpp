@@ -388,6 +388,16 @@ void Simulation<Dim>::load(ByteReader& r) {
     field = r.template array_of_length<typename std::decay_t<decltype(field)>::value_type>(n, name);
   });
   const auto lengths = r.value<Vec<Dim>>();
+  for (int a = 0; a < Dim; ++a)
+    if (!(std::isfinite(lengths[a]) && lengths[a] > 0.0)) r.fail("cell lengths");
+  // A saved state has every particle in the primary cell (the step wraps them) with finite
+  // velocities; a damaged one would make the wrap loop for ages or the step blow up obscurely.
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < Dim; ++a) {
+      const double x = particles_.position[i][a];
+      if (!(x >= -lengths[a] && x <= 2.0 * lengths[a])) r.fail("particle positions");
+      if (!std::isfinite(particles_.velocity[i][a])) r.fail("particle velocities");
+    }
   box_ = LeesEdwardsBox<Dim>(lengths, box_.shear_rate());
   box_.set_lees_edwards_offset(r.value<double>());
   neighbors_.load(r, n);
