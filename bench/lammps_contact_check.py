@@ -1,7 +1,10 @@
 """Binary-collision check of the LAMMPS mappings used by bench/vs_lammps.py (bench/vs_lammps.sh --check).
 
-Two spheres (d = 1, rho = 1, m = pi/6) collide head-on and obliquely (with spin-up by friction) in
-LAMMPS with each pair style of vs_lammps.py, and in a Python transcription of partflow's contact law
+3D: two spheres (d = 1, rho = 1, m = pi/6, I = 2/5 m R^2) collide head-on and obliquely (with spin-up by
+friction) in LAMMPS with each pair style of vs_lammps.py (dimension 3, fix nve/sphere). 2D (case babic2d):
+two disks (d = 1, areal rho = 1, m = pi/4, I = m R^2/2), e = 0.8, K_s/K_n = 0.8, with the set-up of
+vs_lammps.py's 2D runs (dimension 2, fix nve/sphere disc, fix enforce2d, linear styles). Both in a Python
+transcription of partflow's contact law
 (docs/theory.md "Contact laws", "Tangential"; the same kick-drift-kick with half-step velocities as
 LAMMPS fix nve/sphere). Printed per style: restitution e, contact steps, and after the oblique impact
 the relative tangential velocity and the spins, each next to the partflow value with the conventions
@@ -12,18 +15,30 @@ that style has (torque arm R for gran/*, R - delta/2 for pair granular; friction
 With a partflow binary, the same collisions are also run by `partflow run` (two particles from a CSV file
 in a 10^3 cell at y = L_y/2, where the imposed shear flow is zero for both; the oblique offset is along z,
 so the shear profile never enters), and its final velocities and spins (snapshots.dump) are compared too.
+In 2D (a 10 x 10 cell) the offset is along y: the velocities are lab-frame velocities that the imposed
+flow does not change (it enters only through the Lees-Edwards images, which a 10 x 10 cell keeps away).
 """
 import math, os, re, subprocess, sys, tempfile
 
 LMP = sys.argv[1] if len(sys.argv) > 1 else "lmp"
 PARTFLOW = sys.argv[2] if len(sys.argv) > 2 else None
-K, E, MU, KS_RATIO = 1e4, 0.7, 0.5, 1.0
-M = math.pi / 6
-MEFF = M / 2
-ZETA = -math.log(E) / math.sqrt(math.pi ** 2 + math.log(E) ** 2)
-CN = 2 * ZETA * math.sqrt(MEFF * K)                       # partflow C_n (docs/theory.md, B90 eq 7)
-DT = math.pi / math.sqrt(K / MEFF * (1 - ZETA ** 2)) / 50  # T_bc / 50
-I = 0.4 * M * 0.25                                        # sphere, R = 1/2
+K, MU = 1e4, 0.5
+
+
+def set_dimension(dim):
+    """Parameters of the 3D cases (e = 0.7, K_s = K_n, spheres) or of babic2d (e = 0.8, K_s = 0.8 K_n, disks)."""
+    global DIM, E, KS_RATIO, M, MEFF, ZETA, CN, DT, I
+    DIM = dim
+    E, KS_RATIO = (0.7, 1.0) if dim == 3 else (0.8, 0.8)
+    M = math.pi / 6 if dim == 3 else math.pi / 4              # rho = 1 (areal in 2D), d = 1
+    MEFF = M / 2
+    ZETA = -math.log(E) / math.sqrt(math.pi ** 2 + math.log(E) ** 2)
+    CN = 2 * ZETA * math.sqrt(MEFF * K)                       # partflow C_n (docs/theory.md, B90 eq 7)
+    DT = math.pi / math.sqrt(K / MEFF * (1 - ZETA ** 2)) / 50  # T_bc / 50
+    I = (0.4 if dim == 3 else 0.5) * M * 0.25                 # sphere 2/5 m R^2, disk m R^2/2, R = 1/2
+
+
+set_dimension(3)
 
 
 def partflow_pair(model, arm, v0, b, steps):
@@ -96,11 +111,11 @@ def lammps_pair(pair, v0, b, steps):
     inp = f"""units lj
 atom_style sphere 1
 atom_modify map array
-dimension 3
+dimension {DIM}
 boundary p p p
 newton on
 comm_modify vel yes
-region box block -5 5 -5 5 -5 5
+region box block -5 5 -5 5 {"-5 5" if DIM == 3 else "-0.5 0.5"}
 create_box 1 box
 create_atoms 1 single 0 0 0
 create_atoms 1 single {math.sqrt(1.02 ** 2 - b * b)!r} {b!r} 0
@@ -111,7 +126,7 @@ velocity j set {-v0!r} 0 0
 neighbor 0.2 bin
 neigh_modify delay 0 every 1 check yes
 {pair}
-fix integrate all nve/sphere
+{"fix integrate all nve/sphere" if DIM == 3 else "fix integrate all nve/sphere disc" + chr(10) + "fix plane all enforce2d"}
 timestep {DT!r}
 variable dx equal sqrt((x[2]-x[1])^2+(y[2]-y[1])^2)
 variable dvx equal vx[2]-vx[1]
@@ -139,13 +154,16 @@ def partflow_binary(model, arm, v0, b, steps):
     x-y frame of partflow_pair (the run's z offset and y spins rotated back: y <- z, w_z <- -w_y)."""
     d = tempfile.mkdtemp(prefix="pf-contact-check-")
     x2 = math.sqrt(1.02 ** 2 - b * b)
-    open(os.path.join(d, "p.csv"), "w").write(
-        "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n5,5,5,0,0,0,0,0,0,1\n"
-        f"{5 + x2!r},5,{5 + b!r},{-v0!r},0,0,0,0,0,1\n")
+    if DIM == 3:
+        csv = ("x,y,z,vx,vy,vz,wx,wy,wz,diameter\n5,5,5,0,0,0,0,0,0,1\n"
+               f"{5 + x2!r},5,{5 + b!r},{-v0!r},0,0,0,0,0,1\n")
+    else:
+        csv = f"x,y,vx,vy,wz,diameter\n5,5,0,0,0,1\n{5 + x2!r},{5 + b!r},{-v0!r},0,0,1\n"
+    open(os.path.join(d, "p.csv"), "w").write(csv)
     strain = steps * DT
     open(os.path.join(d, "c.toml"), "w").write(f"""[system]
-dimension = 3
-box = [10.0, 10.0, 10.0]
+dimension = {DIM}
+box = {"[10.0, 10.0, 10.0]" if DIM == 3 else "[10.0, 10.0]"}
 [contact]
 model = "{model}"
 stiffness = {K!r}
@@ -170,7 +188,10 @@ snapshot_interval = {strain!r}
     last = lines[len(lines) - 2:]                 # id type x y z vx vy vz omegax omegay omegaz radius
     p = {int(l.split()[0]): list(map(float, l.split())) for l in last}
     subprocess.run(["rm", "-rf", d])
-    dvx, dvz = p[2][5] - p[1][5], p[2][7] - p[1][7]
+    dvx = p[2][5] - p[1][5]
+    if DIM == 2:                                  # in-plane offset: no rotation of the frame
+        return dvx / v0, float("nan"), dvx, p[2][6] - p[1][6], p[1][10], p[2][10]
+    dvz = p[2][7] - p[1][7]
     return dvx / v0, float("nan"), dvx, dvz, -p[1][9], -p[2][9]
 
 
@@ -193,32 +214,38 @@ def styles():
 if __name__ == "__main__":
     steps = 400
     worst = 0.0
-    print(f"k = {K}, e = {E}, mu = {MU}, K_s/K_n = {KS_RATIO}, dt = T_bc/50 = {DT:.6g}, C_n = {CN:.6g}")
     worst_bin = 0.0
-    print("| style | case | quantity | LAMMPS | partflow law | rel. diff |" +
-          (" partflow binary | rel. diff to LAMMPS |" if PARTFLOW else ""))
-    print("|---|---|---|---|---|---|" + ("---|---|" if PARTFLOW else ""))
-    for name, model, arm, pair in styles():
-        for case, b in (("head-on", 0.0), ("oblique b = 0.5 d", 0.5)):
-            L = lammps_pair(pair, 1.0, b, steps)
-            P = partflow_pair(model, arm, 1.0, b, steps)
-            B = partflow_binary(model, arm, 1.0, b, steps) if PARTFLOW else None
-            for q, i in (("e = dv_x/v0" if b == 0.0 else "dv_x/v0", 0), ("contact steps", 1), ("dv_y", 3), ("w_1", 4), ("w_2", 5)):
-                if b == 0.0 and i >= 3:
-                    continue
-                rel = abs(L[i] - P[i]) / max(abs(P[i]), 1e-300)
-                if "limit_damping" not in name:
-                    worst = max(worst, rel)
-                cells = f"| {name} | {case} | {q} | {L[i]:.10g} | {P[i]:.10g} | {rel:.2e} |"
-                if B is not None and i != 1:
-                    relb = abs(B[i] - L[i]) / max(abs(L[i]), 1e-300)
+    for dim in (3, 2):
+        set_dimension(dim)
+        print(f"{dim}D ({'spheres, fix nve/sphere' if dim == 3 else 'disks, fix nve/sphere disc + fix enforce2d'}): "
+              f"k = {K}, e = {E}, mu = {MU}, K_s/K_n = {KS_RATIO}, m = {M:.6g}, I = {I:.6g}, "
+              f"dt = T_bc/50 = {DT:.6g}, C_n = {CN:.6g}")
+        print("| style | case | quantity | LAMMPS | partflow law | rel. diff |" +
+              (" partflow binary | rel. diff to LAMMPS |" if PARTFLOW else ""))
+        print("|---|---|---|---|---|---|" + ("---|---|" if PARTFLOW else ""))
+        # 2D: the linear styles of case babic2d
+        for name, model, arm, pair in (styles() if dim == 3 else styles()[:2]):
+            for case, b in (("head-on", 0.0), ("oblique b = 0.5 d", 0.5)):
+                L = lammps_pair(pair, 1.0, b, steps)
+                P = partflow_pair(model, arm, 1.0, b, steps)
+                B = partflow_binary(model, arm, 1.0, b, steps) if PARTFLOW else None
+                for q, i in (("e = dv_x/v0" if b == 0.0 else "dv_x/v0", 0), ("contact steps", 1), ("dv_y", 3),
+                             ("w_1", 4), ("w_2", 5)):
+                    if b == 0.0 and i >= 3:
+                        continue
+                    rel = abs(L[i] - P[i]) / max(abs(P[i]), 1e-300)
                     if "limit_damping" not in name:
-                        worst_bin = max(worst_bin, relb)
-                    cells += f" {B[i]:.10g} | {relb:.2e} |"
-                elif B is not None:
-                    cells += " - | - |"
-                print(cells)
-    print(f"largest relative difference (without the limit_damping row): {worst:.2e}" +
+                        worst = max(worst, rel)
+                    cells = f"| {name} | {case} | {q} | {L[i]:.10g} | {P[i]:.10g} | {rel:.2e} |"
+                    if B is not None and i != 1:
+                        relb = abs(B[i] - L[i]) / max(abs(L[i]), 1e-300)
+                        if "limit_damping" not in name:
+                            worst_bin = max(worst_bin, relb)
+                        cells += f" {B[i]:.10g} | {relb:.2e} |"
+                    elif B is not None:
+                        cells += " - | - |"
+                    print(cells)
+    print(f"largest relative difference, 3D and 2D (without the limit_damping row): {worst:.2e}" +
           (f"; partflow binary vs LAMMPS: {worst_bin:.2e}" if PARTFLOW else ""))
     # pair granular is the same law to round-off; gran/* project the spring without restoring its
     # length (partflow and pair granular keep it), a difference of order (rotation per step)^2.
