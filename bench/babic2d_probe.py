@@ -9,8 +9,9 @@ partflow and in LAMMPS, longer runs, several seeds, stress parts and structure.
     snapshot (snapshots/000000.h5, doubles) and written as LAMMPS' data file, with v_x + gammadot L_y/2
     (partflow's imposed profile is gammadot (y - L_y/2), LAMMPS' temp/deform one gammadot (y - ylo), ylo = 0:
     a Galilean boost, which changes no relative motion).
-  START=bench: vs_lammps.py's LAMMPS start (hexagonal_start: N(0, 0.5^2) per component, mean momentum not
-    removed) is given to partflow too, as a CSV (initial = "file", v_x - gammadot L_y/2).
+  START=bench: vs_lammps.py's LAMMPS start before commit "vs_lammps babic2d: LAMMPS starts from partflow's
+    state" (old_hexagonal_start: N(0, 0.5^2) per component, mean momentum not removed) is given to partflow
+    too, as a CSV (initial = "file", v_x - gammadot L_y/2).
 So both codes integrate the same state; each code with the conventions of the LAMMPS style (vs_lammps.py
 MATCH). The LAMMPS input is vs_lammps.py's (lammps_input) with the stress fix moved before the first run,
 the kinetic tensor of temp/deform logged beside c_press, and a dump every SNAP strain.
@@ -19,7 +20,7 @@ them), then per seed and strain window the mean tau_xy, tau_yy, their kinetic pa
 snapshots the mean local bond order <|psi_6|>, the layer order max_n |<exp(2 pi i n y/L_y)>| and the
 shear-band indicator (RMS deviation of the binned u_x(y) from the imposed profile over gammadot L_y/2).
 """
-import glob, json, math, os, re, subprocess, sys
+import glob, json, math, os, random, re, subprocess, sys
 
 import h5py
 import numpy as np
@@ -74,14 +75,22 @@ def pf_snapshots(d):
 
 
 def write_lammps_data(path, x, v, w, Lx, Ly, boost, tilt=0.0):
-    with open(path, "w") as f:
-        f.write(f"babic2d_probe start\n\n{len(x)} atoms\n1 atom types\n0 {Lx!r} xlo xhi\n0 {Ly!r} ylo yhi\n"
-                f"-0.5 0.5 zlo zhi\n{tilt!r} 0 0 xy xz yz\n\nAtoms # sphere\n\n")
-        for i, p in enumerate(x):
-            f.write(f"{i + 1} 1 1.0 1.0 {p[0]!r} {p[1]!r} 0.0\n")
-        f.write("\nVelocities\n\n")
-        for i, u in enumerate(v):
-            f.write(f"{i + 1} {u[0] + boost!r} {u[1]!r} 0 0 0 {w[i]!r}\n")
+    vl.disk_data(path, Lx, Ly, tilt, [(p[0], p[1], u[0] + boost, u[1], wz) for p, u, wz in zip(x, v, w)],
+                 "babic2d_probe start")
+
+
+def old_hexagonal_start(n, Lx, Ly, seed, path):
+    """vs_lammps.py's LAMMPS start before it took partflow's own state: partflow's lattice, velocities
+    u = gammadot y x + N(0, 0.5^2) per component (twice partflow's fluctuation energy; mean momentum not
+    removed)."""
+    rng = random.Random(seed)
+    a = math.sqrt(2 * Lx * Ly / (math.sqrt(3) * n))
+    nx = round(Lx / a)
+    ny = n // nx
+    ax, ay = Lx / nx, Ly / ny
+    pos = [((i + 0.5 * (j % 2) + 0.25) * ax, (j + 0.5) * ay) for j in range(ny) for i in range(nx)]
+    vl.disk_data(path, Lx, Ly, 0.0, [(x, y, y + rng.gauss(0, 0.5), rng.gauss(0, 0.5), 0.0) for x, y in pos],
+                 "vs_lammps hexagonal start (before)")
 
 
 def read_lammps_data(path):
@@ -197,7 +206,7 @@ def main():
             # the box of partflow's hexagonal start (one short run), then vs_lammps.py's LAMMPS start
             s0 = partflow_run(seed, os.path.join(d, "box"), strain=0.05)
             Lx, Ly = s0["box"][0], s0["box"][1]
-            vl.hexagonal_start(N, Lx, Ly, 1000 + seed, os.path.join(lmpd, "data.lmp"))
+            old_hexagonal_start(N, Lx, Ly, 1000 + seed, os.path.join(lmpd, "data.lmp"))
             x0, v0, w0 = read_lammps_data(os.path.join(lmpd, "data.lmp"))
             with open(os.path.join(d, "start.csv"), "w") as f:
                 f.write("x,y,vx,vy,wz,diameter\n")

@@ -5,6 +5,7 @@ Cases (CASES, space-separated; default "linear"):
   hertz    the same with partflow model = "hertz" (F = f k delta, f = sqrt(delta/d); tangential spring and
            both dashpots times f)
   babic2d  2D disks, Babic (1990) C = 0.8, B = 0.01, e = 0.8, mu = 0.5, K_s/K_n = 0.8, hexagonal start
+           (LAMMPS starts from partflow's own initial state of the same repetition)
 Codes per case: partflow with the two LAMMPS conventions (ARMS, default "radius contact_point": torque arm
 R as gran/* styles, R - delta/2 as pair granular; friction cap mu |F_n| = friction_limit "total_absolute"
 in both, LAMMPS' cap), LAMMPS gran/hooke/history (gran/hertz/history for hertz) and pair granular.
@@ -57,10 +58,13 @@ def windows(case, n):
     if WINDOWS_ENV:
         s0, d1, d2 = (float(x) for x in WINDOWS_ENV.split())
         return (s0, d1, d2, int(REPS_ENV or 2))
-    if dim(case) == 2:  # throughput.sh's 2D windows (2245 steps per strain at B = 0.01)
+    if dim(case) == 2:  # 2245 steps per strain at B = 0.01
         if n <= 100:
             return (10.0, 10.0, 110.0, int(REPS_ENV or 5)) if MODE == "long" else (10.0, 5.0, 45.0, int(REPS_ENV or 3))
-        return (5.0, 1.0, 9.0, int(REPS_ENV or 5)) if MODE == "long" else (2.0, 0.5, 2.5, int(REPS_ENV or 3))
+        # From the hexagonal lattice the stress of N = 1000 dips at strain 1-2 and is still rising at 2-4.5
+        # (tau_xy 21-22.5 there, 23.5-24 from strain 5 on, both codes; bench/babic2d_probe.py), and one run
+        # of 2.5 strain scatters by ~1.2 (sd over seeds): S0 = 5 and an average over 10 strain (long: 30).
+        return (5.0, 1.0, 30.0, int(REPS_ENV or 5)) if MODE == "long" else (5.0, 1.0, 10.0, int(REPS_ENV or 3))
     if MODE == "long":
         return (3.0, 0.5, 5.0, int(REPS_ENV or 3))
     if n <= 2000:
@@ -183,26 +187,58 @@ def random_start(n, L, seed, path):
         for i, p in enumerate(pos):
             f.write(f"{i + 1} {p[1] + rng.gauss(0, 0.5)!r} {rng.gauss(0, 0.5)!r} {rng.gauss(0, 0.5)!r} 0 0 0\n")
 
-def hexagonal_start(n, Lx, Ly, seed, path):
-    """partflow's hexagonal start (run.initial = "hexagonal"): nx x ny lattice filling the Lx x Ly cell
-    partflow reported, rows offset by half a spacing, velocities u = gammadot y x + N(0, 0.5^2) per
-    component, disks of diameter 1 in the plane z = 0."""
-    rng = random.Random(seed)
-    a = math.sqrt(2 * Lx * Ly / (math.sqrt(3) * n))
-    nx = round(Lx / a)
-    ny = n // nx
-    if nx * ny != n:
-        raise SystemExit(f"hexagonal start: N = {n} is not nx x ny for the cell {Lx} x {Ly}")
-    ax, ay = Lx / nx, Ly / ny
-    pos = [((i + 0.5 * (j % 2) + 0.25) * ax, (j + 0.5) * ay) for j in range(ny) for i in range(nx)]
+def partflow_start(case, n, seed):
+    """partflow's initial state of this seed (2D: run.initial = "hexagonal", the lattice with random
+    fluctuation velocities of magnitude 0.5 gammadot d, zero total momentum): a 0.05-strain run whose first
+    snapshot (snapshots.dump, step 0, 12 significant digits) is read back. Returns (L_x, L_y, disks), disks
+    (x, y, v_x, v_y, w_z) in partflow's frame (imposed profile gammadot (y - L_y/2))."""
+    tag = f"{case}-{n}-start-s{seed}"
+    path, d = os.path.join(TMP, tag + ".toml"), os.path.join(TMP, tag)
+    cfg = partflow_cfg(case, n, "radius").replace(
+        "fluctuation = 0.5\n", f"fluctuation = 0.5\nstrain = 0.05\nseed = {seed}\n").replace(
+        "[output]\n", "[output]\nsnapshot_interval = 1.0\n")
+    open(path, "w").write(cfg)
+    p = subprocess.run([PARTFLOW, "run", path, "--out", d, "--force", "--quiet", "--threads", "1"],
+                       capture_output=True, text=True)
+    if p.returncode:
+        raise SystemExit(f"partflow failed ({tag}): {p.stderr}")
+    lines = open(os.path.join(d, "snapshots.dump")).read().splitlines()
+    count = int(lines[3])
+    (xlo, xhi, tilt), (ylo, yhi, _) = (map(float, lines[k].split()) for k in (5, 6))
+    if tilt != 0.0:
+        raise SystemExit(f"partflow start ({tag}): the first snapshot has a tilt {tilt}, expected 0")
+    cols = lines[8].split()[2:]  # ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius
+    rows = sorted((list(map(float, l.split())) for l in lines[9:9 + count]), key=lambda r: r[0])
+    at = {c: cols.index(c) for c in ("x", "y", "vx", "vy", "omegaz")}
+    subprocess.run(["rm", "-rf", d, path])
+    return xhi - xlo, yhi - ylo, [tuple(r[at[c]] for c in ("x", "y", "vx", "vy", "omegaz")) for r in rows]
+
+
+def disk_data(path, Lx, Ly, tilt, disks, title):
+    """LAMMPS data file of disks of diameter 1 (z = 0, z extent -0.5..0.5) in the cell [0, L_x) x [0, L_y)
+    with tilt xy; disks: (x, y, v_x, v_y, w_z), velocities in LAMMPS' frame."""
     with open(path, "w") as f:
-        f.write(f"partflow vs_lammps hexagonal start\n\n{n} atoms\n1 atom types\n0 {Lx!r} xlo xhi\n0 {Ly!r} ylo yhi\n"
-                f"-0.5 0.5 zlo zhi\n0 0 0 xy xz yz\n\nAtoms # sphere\n\n")
-        for i, p in enumerate(pos):
-            f.write(f"{i + 1} 1 1.0 1.0 {p[0]!r} {p[1]!r} 0.0\n")
+        f.write(f"{title}\n\n{len(disks)} atoms\n1 atom types\n0 {Lx!r} xlo xhi\n0 {Ly!r} ylo yhi\n"
+                f"-0.5 0.5 zlo zhi\n{tilt!r} 0 0 xy xz yz\n\nAtoms # sphere\n\n")
+        for i, q in enumerate(disks):
+            f.write(f"{i + 1} 1 1.0 1.0 {q[0]!r} {q[1]!r} 0.0\n")
         f.write("\nVelocities\n\n")
-        for i, p in enumerate(pos):
-            f.write(f"{i + 1} {p[1] + rng.gauss(0, 0.5)!r} {rng.gauss(0, 0.5)!r} 0 0 0 0\n")
+        for i, q in enumerate(disks):
+            f.write(f"{i + 1} {q[2]!r} {q[3]!r} 0 0 0 {q[4]!r}\n")
+
+
+def hexagonal_lammps_start(case, n, seed, dt, path):
+    """The LAMMPS start of a 2D run: partflow's own initial state of the same seed (partflow_start), so
+    that each repetition gives both codes the same state. v_x + gammadot L_y/2: LAMMPS' temp/deform profile
+    is gammadot (y - ylo), ylo = 0, partflow's gammadot (y - L_y/2), a Galilean boost that changes no
+    relative motion. Initial tilt gammadot L_y dt: fix deform sets the tilt at the end of a step, so LAMMPS'
+    forces of step k see the image offset of step k - 1, partflow's (LeesEdwardsBox::advance before the
+    forces) that of step k; a constant shift of the offset is no change of the physics, and with it the
+    two codes' trajectories coincide until chaos separates them (bench/babic2d_probe.py)."""
+    Lx, Ly, disks = partflow_start(case, n, seed)
+    disk_data(path, Lx, Ly, Ly * dt, [(x, y, vx + 0.5 * Ly, vy, w) for x, y, vx, vy, w in disks],
+              f"partflow vs_lammps: partflow's hexagonal start, seed {seed}")
+    return Lx, Ly
 
 
 def pair_lines(case, style, derived):
@@ -268,7 +304,8 @@ fix shear all deform 1 xy erate 1.0 remap v flip no
 """
     else:
         # 2D: disks (fix nve/sphere disc: I = m R^2/2, partflow's disk inertia; without it LAMMPS integrates
-        # spheres, I = 2/5 m R^2), motion kept in the plane by fix enforce2d; partflow's hexagonal start.
+        # spheres, I = 2/5 m R^2), motion kept in the plane by fix enforce2d; partflow's own initial state
+        # of the same repetition (hexagonal_lammps_start).
         start = f"""{pair}
 fix integrate all nve/sphere disc
 fix plane all enforce2d
@@ -315,8 +352,10 @@ def run_lammps(case, style, n, derived, box, ranks, tag, win=None, contacts=True
     seed = 1000 + len(tag) + 7 * rep_of(tag)
     if dim(case) == 3:
         random_start(n, box[0], seed, os.path.join(d, "data.lmp"))
-    else:
-        hexagonal_start(n, box[0], box[1], seed, os.path.join(d, "data.lmp"))
+    else:  # the state partflow starts from in the same repetition (run_partflow: seed = repetition + 1)
+        cell = hexagonal_lammps_start(case, n, rep_of(tag) + 1, derived["dt"], os.path.join(d, "data.lmp"))
+        if any(abs(a - b) > 1e-9 * b for a, b in zip(cell, box)):
+            raise SystemExit(f"{tag}: partflow's start cell {cell} differs from the run's {box}")
     open(os.path.join(d, "in.lmp"), "w").write(lammps_input(case, style, derived, s0, d2, contacts))
     lmp = [LMP, "-in", "in.lmp", "-log", "log.lammps", "-screen", "none", "-nocite"]
     if ranks > 1:  # peak RSS of every rank (each under its own /usr/bin/time), summed
@@ -407,8 +446,13 @@ def table(case, n, configs, runs, reps, s0, d1, d2):
         ratio = [div(b["per_step"], a["per_step"]) for a, b in zip(ref, v)] if lammps else None
         cratio = [div(b["cpu_per_step"], a["cpu_per_step"]) for a, b in zip(ref, v)] if lammps else None
         def st(c):
-            return (statistics.mean(x["stress"][c][0] for x in v),
-                    math.sqrt(statistics.mean(x["stress"][c][1] ** 2 for x in v) / len(v)))
+            # Standard error of the mean over the repetitions (independent runs): the larger of the scatter
+            # of the run means / sqrt(reps) and the runs' own block errors / sqrt(reps). The block error
+            # alone (10 blocks of one run) was half the seed-to-seed scatter in 2D (bench/babic2d_probe.py).
+            means = [x["stress"][c][0] for x in v]
+            block = math.sqrt(statistics.mean(x["stress"][c][1] ** 2 for x in v) / len(v))
+            scatter = statistics.stdev(means) / math.sqrt(len(v)) if len(v) > 1 else 0.0
+            return statistics.mean(means), max(block, scatter)
         name = PF_LABEL.get(code, code) + (f" (vs {PF_LABEL.get(refc, refc)})" if lammps else "")
         print(f"| {name} | {par} | {fmt(mstd([1e6 * x['per_step'] for x in v]), '%.1f')} | "
               f"{fmt(mstd([1e9 * div(x['per_step'], x['contacts']) for x in v]), '%.1f')} | "
@@ -423,7 +467,8 @@ def table(case, n, configs, runs, reps, s0, d1, d2):
           "conventions, same repetition; ns/contact-step = wall time per step / mean contacts (each code counts its "
           "own: partflow z N/2, LAMMPS contact/atom); CPU columns use process CPU time, meaningful for 1 thread/rank; "
           "max RSS: peak resident memory of the whole process (summed over ranks) / N, binary and libraries "
-          "included; stress ± : standard error of the mean, in rho d^2 gammadot^2)")
+          "included; stress ± : standard error of the mean over the repetitions, the larger of sd(run means)/sqrt(reps) "
+          "and the runs' block errors/sqrt(reps), in rho d^2 gammadot^2)")
 
 
 def main():

@@ -27,7 +27,9 @@
 # SIMD force pass where the CPU has AVX-512 (it implements both arms and the total_absolute cap).
 # Both codes start from their own random configuration in 3D: particles inserted at half size
 # (partflow random-grow; LAMMPS: a random sequential insertion written by the script) and grown to
-# full size while shearing, then sheared to steady state; 2D: partflow's hexagonal lattice in both.
+# full size while shearing, then sheared to steady state; 2D: LAMMPS starts from partflow's own initial
+# state of the same repetition (hexagonal lattice and velocities, read from a 0.05-strain partflow run's
+# snapshots.dump), then both are sheared for 5 strain before the averages (bench/babic2d_probe.py).
 # Only the steady phase is timed and averaged. partflow timing: difference of two runs of different
 # length (bench/throughput.sh explains); LAMMPS timing: the summed "Loop time" of the measuring runs.
 # Both sample the stress every 0.01 strain during the timed phase. Contacts: partflow z N/2, LAMMPS
