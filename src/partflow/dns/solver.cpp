@@ -186,10 +186,7 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       double shift = 0.0;
       if (settings_.hold_mean) {
         // Superficial velocity after forcing = target (header): (1 - phi) sum_fluid (a + s) / N_f = U.
-        double sum_fluid = 0.0;
-        const auto& mask = fluid_[c];
-        for (std::size_t n = b; n < e; ++n) sum_fluid += mask[n] ? a[n] : 0.0;
-        sum_fluid = comm_.sum(sum_fluid);  // each rank's part, added in rank order (parallel.hpp)
+        const double sum_fluid = fluid_sum(a, c);
         const double fluid_nodes = static_cast<double>(fluid_count_[c]);
         shift = (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - sum_fluid) / fluid_nodes;
       } else if (pass == 0) {
@@ -216,10 +213,7 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       // solid nodes' share of it is removed, and counted in the force, by the next forcing.
       for (int c = 0; c < 3; ++c) {
         Field& a = work_.c[c];
-        const auto& mask = fluid_[c];
-        double sum_fluid = 0.0;
-        for (std::size_t n = b; n < e; ++n) sum_fluid += mask[n] ? a[n] : 0.0;
-        sum_fluid = comm_.sum(sum_fluid);
+        const double sum_fluid = fluid_sum(a, c);
         const double fluid_nodes = static_cast<double>(fluid_count_[c]);
         const double delta = (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - sum_fluid) / fluid_nodes;
         for (double& x : a) x += delta;  // ghost planes included: they stay current
@@ -245,14 +239,16 @@ std::array<double, 3> Solver::volume_mean() const {
   return m;
 }
 
+double Solver::fluid_sum(const Field& f, int c) const {
+  double s = 0.0;
+  const auto& mask = fluid_[c];
+  for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) s += mask[n] ? f[n] : 0.0;
+  return comm_.sum(s);  // each rank's part, added in rank order (parallel.hpp)
+}
+
 std::array<double, 3> Solver::superficial_velocity() const {
   std::array<double, 3> m{};
-  for (int c = 0; c < 3; ++c) {
-    double s = 0.0;
-    const auto& mask = fluid_[c];
-    for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) s += mask[n] ? u_.c[c][n] : 0.0;
-    m[c] = fluid_fraction_ * comm_.sum(s) / static_cast<double>(fluid_count_[c]);
-  }
+  for (int c = 0; c < 3; ++c) m[c] = fluid_fraction_ * fluid_sum(u_.c[c], c) / static_cast<double>(fluid_count_[c]);
   return m;
 }
 

@@ -120,6 +120,8 @@ class Solver {
  private:
   void build_forcing();
   void substage(double dt, double gamma, double zeta, bool first);
+  /// Sum of f over the fluid nodes of component c, the whole box (rank-ordered sum of the slabs).
+  double fluid_sum(const Field& f, int c) const;
 
   Grid grid_;
   SphereAssembly spheres_;
