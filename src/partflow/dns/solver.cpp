@@ -186,9 +186,7 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       double shift = 0.0;
       if (settings_.hold_mean) {
         // Superficial velocity after forcing = target (header): (1 - phi) sum_fluid (a + s) / N_f = U.
-        const double sum_fluid = fluid_sum(a, c);
-        const double fluid_nodes = static_cast<double>(fluid_count_[c]);
-        shift = (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - sum_fluid) / fluid_nodes;
+        shift = superficial_shortfall(a, c);
       } else if (pass == 0) {
         shift = adt * settings_.fixed_gradient[c];
       }
@@ -213,9 +211,7 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
       // solid nodes' share of it is removed, and counted in the force, by the next forcing.
       for (int c = 0; c < 3; ++c) {
         Field& a = work_.c[c];
-        const double sum_fluid = fluid_sum(a, c);
-        const double fluid_nodes = static_cast<double>(fluid_count_[c]);
-        const double delta = (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - sum_fluid) / fluid_nodes;
+        const double delta = superficial_shortfall(a, c);
         for (double& x : a) x += delta;  // ghost planes included: they stay current
         g_step_[c] += alpha * delta / adt;
       }
@@ -244,6 +240,11 @@ double Solver::fluid_sum(const Field& f, int c) const {
   const auto& mask = fluid_[c];
   for (std::size_t n = grid_.owned_begin(); n < grid_.owned_end(); ++n) s += mask[n] ? f[n] : 0.0;
   return comm_.sum(s);  // each rank's part, added in rank order (parallel.hpp)
+}
+
+double Solver::superficial_shortfall(const Field& a, int c) const {
+  const double fluid_nodes = static_cast<double>(fluid_count_[c]);
+  return (settings_.target_mean[c] * fluid_nodes / fluid_fraction_ - fluid_sum(a, c)) / fluid_nodes;
 }
 
 std::array<double, 3> Solver::superficial_velocity() const {

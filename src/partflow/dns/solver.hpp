@@ -122,6 +122,8 @@ class Solver {
   void substage(double dt, double gamma, double zeta, bool first);
   /// Sum of f over the fluid nodes of component c, the whole box (rank-ordered sum of the slabs).
   double fluid_sum(const Field& f, int c) const;
+  /// The uniform velocity s that puts (1 - phi) <a + s>_f of component c on its target.
+  double superficial_shortfall(const Field& a, int c) const;
 
   Grid grid_;
   SphereAssembly spheres_;
