@@ -48,6 +48,12 @@ COARSE_DX = 10
 # Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4), seed 1, Re_m = 20, and
 # the drag's own convergence at the densest point in the Stokes limit: the third grid D/dx = 30 (seed 1).
 RESOLUTION_POINTS = [(0.3, 20.0, 30), (0.4, 20.0, 30), (0.4, 0.01, 30), (0.4, 100.0, 30)]
+# Session 7: Re_m = 100 with the surface layer (dns.numerics.surface_layer, docs/dns.md): the fluid nodes
+# closer than SURFACE_LAYER dx to a surface are forced too, which removes the grid-scale instability that
+# made Re_m = 100 diverge on the coarse grids (docs/validation/prdns.md, "Session 7"). (phi, Re_m, D/dx),
+# five realisations each, the same assemblies as the points without it.
+SURFACE_LAYER = 0.05
+LAYER_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
 SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 12), (100.0, 4, 16), (100.0, 6, 16),
                  (100.0, 4, 24), (100.0, 6, 24)]
@@ -85,8 +91,8 @@ def _count(phi):
     return 10 if phi < 0.15 else 20
 
 
-def _name_random(phi, re, dx):
-    return f"random_phi{int(round(phi * 100)):02d}_re{re:g}_dx{dx}"
+def _name_random(phi, re, dx, layer=0.0):
+    return f"random_phi{int(round(phi * 100)):02d}_re{re:g}_dx{dx}" + (f"_layer{layer:g}" if layer > 0 else "")
 
 
 def _name_single(re, L, dx):
@@ -103,8 +109,12 @@ def _run_keys(re):
     return "end_time = 0.15\nsteady_rate = 0\naverage_from = 0.5\n"  # 0.15 D^2/nu = 25 D/|W| at phi = 0.4
 
 
-def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS):
-    name = _name_random(phi, re, dx)
+def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS, layer=0.0):
+    name = _name_random(phi, re, dx, layer)
+    numerics = ([] if layer <= 0 else [f"surface_layer = {layer:g}"]) + (
+        # On the coarse grid some dense assemblies with convection diverged at CFL 0.5 (phi = 0.4; the
+        # instability the surface layer removes, session 7)
+        ["cfl = 0.25"] if dx <= COARSE_DX and re >= 1.0 else [])
     how = (f"--realisations {realisations} --out {runs_dir}/{name}" if realisations > 1 else
            f"--out {runs_dir}/{name}")
     text = (f"# Random fixed assembly, phi = {phi:g}, Re_m = {re:g}, D/dx = {dx} (issue 13, rungs 7 and 9;\n"
@@ -114,8 +124,7 @@ def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS):
             f"count = {_count(phi)}\nsolid_fraction = {phi:g}\nseed = 1\nmin_gap = 0.05\nrelax = true\n"
             f"[dns.fluid]\nre_m = {re:g}\nconvection = {'false' if re < 1.0 else 'true'}\n"
             f"[dns.grid]\ncells_per_diameter = {dx}\n"
-            # On the coarse grid some dense assemblies with convection diverged at CFL 0.5 (phi = 0.4)
-            + ("[dns.numerics]\ncfl = 0.25\n" if dx <= COARSE_DX and re >= 1.0 else "") +
+            + ("[dns.numerics]\n" + "".join(k + "\n" for k in numerics) if numerics else "") +
             f"[dns.run]\n{_run_keys(re)}"
             "[dns.output]\nfields = false\n")
     return name, text
@@ -168,6 +177,9 @@ def plan(study_dir, runs_dir):
     for phi, re, dx in RESOLUTION_POINTS:
         name, text = random_case(phi, re, dx, study_dir, runs_dir, realisations=1)
         out.append((name, text, _cost("random", (phi, re, dx))))
+    for phi, re, dx in LAYER_POINTS:
+        name, text = random_case(phi, re, dx, study_dir, runs_dir, layer=SURFACE_LAYER)
+        out.append((name, text, _cost("random", (phi, re, dx)) * REALISATIONS))
     for re, L, dx in SINGLE_SPHERE:
         name, text = single_case(re, L, dx, study_dir, runs_dir)
         out.append((name, text, _cost("single", (re, L, dx))))

@@ -39,7 +39,7 @@ constexpr const char* dns_help =
     "  [dns.fluid]     density (kg/m^3), viscosity (Pa s), re_m, convection (false: Stokes equations)\n"
     "  [dns.grid]      cells_per_diameter (D/dx), cells (arrangement \"none\")\n"
     "  [dns.numerics]  immersed_boundary = \"mirror\" | \"staircase\", cfl, viscous_number,\n"
-    "                  forcing_iterations\n"
+    "                  forcing_iterations, surface_layer (dx; 0.3 for Re_m >= 100 on coarse grids)\n"
     "  [dns.run]       end_time (D^2/nu), steady_rate, max_steps, sample_every, average_from, threads,\n"
     "                  checkpoint_every (steps)\n"
     "  [dns.output]    fields (true: write fields.h5/.xdmf)\n\n"
