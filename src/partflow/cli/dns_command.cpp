@@ -210,6 +210,16 @@ int DnsCommand::run() const {
         cs.solid_fraction, cfg.re_m, cfg.convection ? "Navier-Stokes" : "Stokes (no convection)");
   if (!o.quiet && comm.parallel())
     std::fprintf(stderr, "  %d MPI ranks: z-slabs of the %d planes (rank 0 writes)\n", comm.size(), cs.grid.n[2]);
+  if (!o.quiet && cfg.convection && cfg.surface_layer == 0.0 && cfg.ib == dns::ImmersedBoundary::mirror) {
+    // Above a cell Reynolds number of about 3 a fluid node hugging a surface can grow a grid-scale
+    // oscillation until the run diverges (solver.hpp, surface layer; docs/validation/prdns.md, session 7).
+    const double cell_re = cfg.re_m / (1.0 - cs.solid_fraction) * cs.grid.h / cfg.diameter;
+    if (cell_re >= 3.0)
+      std::fprintf(stderr,
+                   "  note: cell Reynolds number |<W>| dx / nu = %.3g with dns.numerics.surface_layer = 0; runs like "
+                   "this have diverged (set surface_layer = 0.05, docs/dns.md)\n",
+                   cell_re);
+  }
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   dns::DnsProgress progress = [&](std::int64_t steps, double t, double t_end, double drag) {
