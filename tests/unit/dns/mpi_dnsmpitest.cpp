@@ -268,6 +268,34 @@ fields = false
   expect_agree(p, 1e-10, 1e-12);
 }
 
+// (c) The same assembly with a thick surface layer (0.3 dx): the layer nodes' outer stencils reach across
+// the slab boundaries too.
+TEST(DnsMpi, SurfaceLayerOneVsTwoRanks) {
+  const Pair p = run_both(R"([dns.particles]
+arrangement = "random"
+count = 12
+solid_fraction = 0.1
+seed = 3
+[dns.fluid]
+re_m = 20.0
+convection = true
+[dns.grid]
+cells_per_diameter = 6
+[dns.numerics]
+surface_layer = 0.3
+[dns.run]
+end_time = 0.05
+steady_rate = 0
+sample_every = 10
+[dns.output]
+fields = false
+)",
+                          "random_layer");
+  if (!world().root()) return;
+  EXPECT_TRUE(straddles(p.cs, p.slab));
+  expect_agree(p, 1e-10, 1e-12);
+}
+
 // Checkpoint and resume on 2 ranks (the checkpoint gathered on rank 0, read back by every rank
 // into its slab): bit-identical to the uninterrupted 2-rank run; and a 2-rank checkpoint resumed on
 // 1 rank agrees with it to round-off (the file holds the whole box, whatever the rank count).

@@ -10,8 +10,8 @@
 
 #include "dns_test_support.hpp"
 #include "partflow/dns/run.hpp"
-#include "partflow/dns/statistics.hpp"
 #include "partflow/dns/solver.hpp"
+#include "partflow/dns/statistics.hpp"
 
 namespace partflow::dns {
 namespace {
