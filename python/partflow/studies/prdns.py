@@ -48,12 +48,12 @@ COARSE_DX = 10
 # Rung 9's resolution study of k_f (the slides: D/dx = 10, 20, 30 at phi = 0.3, 0.4), seed 1, Re_m = 20, and
 # the drag's own convergence at the densest point in the Stokes limit: the third grid D/dx = 30 (seed 1).
 RESOLUTION_POINTS = [(0.3, 20.0, 30), (0.4, 20.0, 30), (0.4, 0.01, 30), (0.4, 100.0, 30)]
-# Session 7: Re_m = 100 with the surface layer (dns.numerics.surface_layer, docs/dns.md): the fluid nodes
-# closer than SURFACE_LAYER dx to a surface are forced too, which removes the grid-scale instability that
-# made Re_m = 100 diverge on the coarse grids (docs/validation/prdns.md, "Session 7"). (phi, Re_m, D/dx),
-# five realisations each, the same assemblies as the points without it.
-SURFACE_LAYER = 0.05
-LAYER_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20)]
+# Session 7: Re_m = 100 with the mirror point kept MIRROR_DISTANCE dx outside the surface
+# (dns.numerics.mirror_distance, docs/dns.md), which removes the grid-scale instability that made
+# Re_m = 100 diverge (docs/validation/prdns.md, "Session 7"). (phi, Re_m, D/dx), five realisations each,
+# the same assemblies as the points without it.
+MIRROR_DISTANCE = 1.0
+MIRROR_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
 SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 12), (100.0, 4, 16), (100.0, 6, 16),
                  (100.0, 4, 24), (100.0, 6, 24)]
@@ -91,8 +91,8 @@ def _count(phi):
     return 10 if phi < 0.15 else 20
 
 
-def _name_random(phi, re, dx, layer=0.0):
-    return f"random_phi{int(round(phi * 100)):02d}_re{re:g}_dx{dx}" + (f"_layer{layer:g}" if layer > 0 else "")
+def _name_random(phi, re, dx, mirror=0.0):
+    return f"random_phi{int(round(phi * 100)):02d}_re{re:g}_dx{dx}" + (f"_mirror{mirror:g}" if mirror > 0 else "")
 
 
 def _name_single(re, L, dx):
@@ -109,11 +109,11 @@ def _run_keys(re):
     return "end_time = 0.15\nsteady_rate = 0\naverage_from = 0.5\n"  # 0.15 D^2/nu = 25 D/|W| at phi = 0.4
 
 
-def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS, layer=0.0):
-    name = _name_random(phi, re, dx, layer)
-    numerics = ([] if layer <= 0 else [f"surface_layer = {layer:g}"]) + (
+def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS, mirror=0.0):
+    name = _name_random(phi, re, dx, mirror)
+    numerics = ([] if mirror <= 0 else [f"mirror_distance = {mirror:g}"]) + (
         # On the coarse grid some dense assemblies with convection diverged at CFL 0.5 (phi = 0.4; the
-        # instability the surface layer removes, session 7)
+        # instability mirror_distance removes, session 7)
         ["cfl = 0.25"] if dx <= COARSE_DX and re >= 1.0 else [])
     how = (f"--realisations {realisations} --out {runs_dir}/{name}" if realisations > 1 else
            f"--out {runs_dir}/{name}")
@@ -177,8 +177,8 @@ def plan(study_dir, runs_dir):
     for phi, re, dx in RESOLUTION_POINTS:
         name, text = random_case(phi, re, dx, study_dir, runs_dir, realisations=1)
         out.append((name, text, _cost("random", (phi, re, dx))))
-    for phi, re, dx in LAYER_POINTS:
-        name, text = random_case(phi, re, dx, study_dir, runs_dir, layer=SURFACE_LAYER)
+    for phi, re, dx in MIRROR_POINTS:
+        name, text = random_case(phi, re, dx, study_dir, runs_dir, mirror=MIRROR_DISTANCE)
         out.append((name, text, _cost("random", (phi, re, dx)) * REALISATIONS))
     for re, L, dx in SINGLE_SPHERE:
         name, text = single_case(re, L, dx, study_dir, runs_dir)

@@ -221,7 +221,7 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
   }
   {
     Section s(sub(dns, "numerics", source), "dns.numerics", source,
-              {"immersed_boundary", "cfl", "viscous_number", "forcing_iterations", "viscous", "surface_layer"});
+              {"immersed_boundary", "cfl", "viscous_number", "forcing_iterations", "viscous", "mirror_distance"});
     c.ib = s.choice<ImmersedBoundary>(
         "immersed_boundary", c.ib, {{"mirror", ImmersedBoundary::mirror}, {"staircase", ImmersedBoundary::staircase}});
     c.viscous = s.choice<ViscousScheme>(
@@ -236,11 +236,11 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
                                   "0 < viscous_number <= 0.2 (RK3 explicit diffusion in 3D is stable below 0.209)");
     c.forcing_iterations =
         static_cast<int>(s.integer("forcing_iterations", c.forcing_iterations, 1, 20, "1 <= forcing_iterations <= 20"));
-    c.surface_layer = s.number("surface_layer", c.surface_layer, 0.0, 0.5, false,
-                               "0 <= surface_layer <= 0.5 (in dx; 0: fluid nodes are never forced)");
-    if (c.surface_layer > 0.0 && c.ib != ImmersedBoundary::mirror)
-      throw DnsConfigError(source + ": dns.numerics.surface_layer = " + std::to_string(c.surface_layer) +
-                           " needs immersed_boundary = \"mirror\" (the staircase forces solid nodes only)");
+    c.mirror_distance = s.number("mirror_distance", c.mirror_distance, 0.0, 1.5, false,
+                                 "0 <= mirror_distance <= 1.5 (in dx, at most the forcing band; 0: r_m = 2R - r)");
+    if (c.mirror_distance > 0.0 && c.ib != ImmersedBoundary::mirror)
+      throw DnsConfigError(source + ": dns.numerics.mirror_distance = " + std::to_string(c.mirror_distance) +
+                           " needs immersed_boundary = \"mirror\" (the staircase has no mirror points)");
   }
   {
     Section s(sub(dns, "run", source), "dns.run", source,
@@ -352,7 +352,7 @@ DnsCase make_case(const DnsConfig& c) {
   s.cfl = c.cfl;
   s.viscous_number = c.viscous_number;
   s.forcing_iterations = c.forcing_iterations;
-  s.surface_layer = c.surface_layer;
+  s.mirror_distance = c.mirror_distance;
   s.viscous = c.viscous;
   return out;
 }

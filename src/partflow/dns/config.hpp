@@ -49,7 +49,7 @@ struct DnsConfig {
   double cfl = 0.5;
   double viscous_number = 0.15;
   int forcing_iterations = 1;
-  double surface_layer = 0.0;  // in dx: fluid nodes this close to a surface are forced (solver.hpp)
+  double mirror_distance = 0.0;  // in dx: least distance of a mirror point outside the surface (solver.hpp)
   ViscousScheme viscous = ViscousScheme::explicit_rk3;  // "explicit" | "implicit" (Crank-Nicolson)
   // [dns.run]
   double end_time = 1.0;      // in D^2 / nu_f

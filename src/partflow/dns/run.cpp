@@ -350,8 +350,8 @@ Integration integrate(const DnsConfig& cfg, Solver& solver, const FlowStatistics
       if (!std::isfinite(s.drag_mean) || !std::isfinite(s.k_f))
         throw FlowDiverged(
             "the flow diverged at step " + std::to_string(solver.steps()) +
-                " (non-finite drag or k_f); with convection on a coarse grid set dns.numerics.surface_layer = "
-                "0.05 (docs/dns.md), otherwise lower dns.numerics.cfl or viscous_number",
+                " (non-finite drag or k_f); with convection on a coarse grid set dns.numerics.mirror_distance = "
+                "1 (docs/dns.md), otherwise lower dns.numerics.cfl or viscous_number",
             out.samples);
       if (cfg.steady_rate > 0 && out.samples.size() >= 2 && s.drag_mean != 0.0) {
         // Steady when |dF/dt| / F < steady_rate (per D^2/nu) for five samples in a row.

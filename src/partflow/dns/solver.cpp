@@ -46,74 +46,48 @@ Solver::Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSett
 void Solver::build_forcing() {
   const double R = spheres_.radius();
   const double h = grid_.h;
-  const bool mirror = settings_.ib == ImmersedBoundary::mirror;
-  const double layer = mirror ? settings_.surface_layer * h : 0.0;
-  const auto inside_any = [&](const std::array<double, 3>& x) {
-    for (std::size_t q = 0; q < spheres_.centres.size(); ++q)
-      if (norm(spheres_.displacement(x, q)) < R) return true;
-    return false;
-  };
   for (int c = 0; c < 3; ++c) {
     fluid_[c].assign(grid_.storage(), 1);
     forced_[c].clear();
-    // Trilinear stencil of x for node f (of plane k), checked against the ghost width (parallel.hpp).
-    const auto set_stencil = [&](ForcedNode& f, const std::array<double, 3>& x, int k, double scale) {
-      const Stencil st = trilinear(grid_, c, x);
-      const int base = static_cast<int>(std::floor(x[2] / h - (c == 2 ? 0.0 : 0.5)));
-      if (!grid_.stores_plane(base) || !grid_.stores_plane(base + 1))
-        throw std::logic_error("forcing stencil of plane " + std::to_string(k) + " reaches plane " +
-                               std::to_string(base) + ", beyond the ghost width " + std::to_string(grid_.ghost));
-      f.mirrored = true;
-      f.weight_sum = 0.0;
-      for (int corner = 0; corner < 8; ++corner) {
-        f.stencil[corner] = static_cast<std::uint32_t>(st.node[corner]);
-        f.weight[corner] = scale * st.weight[corner];
-        f.weight_sum += f.weight[corner];
-      }
-      if (scale == 1.0) f.weight_sum = 1.0;  // exactly: the mirror nodes' shift is the shift itself
-    };
     for (int k = grid_.k_begin(); k < grid_.k_end(); ++k)  // the nodes this rank owns (all in serial)
       for (int j = 0; j < grid_.n[1]; ++j)
         for (int i = 0; i < grid_.n[0]; ++i) {
           const auto x = grid_.position(c, i, j, k);
-          const std::size_t node = grid_.index(i, j, k);
-          std::int32_t near = -1;  // a sphere whose surface is within `layer` outside
-          double near_r = 0.0;
-          bool inside = false;
           for (std::size_t p = 0; p < spheres_.centres.size(); ++p) {
             const auto d = spheres_.displacement(x, p);
             const double r = norm(d);
-            if (r >= R) {
-              if (near < 0 && r < R + layer) near = static_cast<std::int32_t>(p), near_r = r;
-              continue;
-            }
-            inside = true;
+            if (r >= R) continue;
             ForcedNode f;
-            f.node = static_cast<std::uint32_t>(node);
+            f.node = static_cast<std::uint32_t>(grid_.index(i, j, k));
             f.particle = static_cast<std::int32_t>(p);
             fluid_[c][f.node] = 0;
-            if (mirror && R - r < mirror_band * h && r > 0.0) {
+            if (settings_.ib == ImmersedBoundary::mirror && R - r < mirror_band * h && r > 0.0) {
               // Mirror point r_m = 2R - r on the same ray (PUReIBM's reversed interior velocity).
+              f.mirrored = true;
               std::array<double, 3> xm{};
-              const double scale = (2.0 * R - r) / r;
+              // At least mirror_distance h outside (header), with u_d scaled by depth / distance.
+              const double depth = R - r, distance = std::max(depth, settings_.mirror_distance * h);
+              const double scale = distance == depth ? (2.0 * R - r) / r : (R + distance) / r;
               for (int a = 0; a < 3; ++a) xm[a] = spheres_.centres[p][a] + d[a] * scale;
-              set_stencil(f, xm, k, 1.0);
+              const Stencil st = trilinear(grid_, c, xm);
+              // The stencil's planes must be stored here (ghost width, parallel.hpp).
+              const int base = static_cast<int>(std::floor(xm[2] / h - (c == 2 ? 0.0 : 0.5)));
+              if (!grid_.stores_plane(base) || !grid_.stores_plane(base + 1))
+                throw std::logic_error("mirror stencil of plane " + std::to_string(k) + " reaches plane " +
+                                       std::to_string(base) + ", beyond the ghost width " +
+                                       std::to_string(grid_.ghost));
+              const double profile = depth / distance;  // 1 for the pure mirror point
+              f.weight_sum = 0.0;
+              for (int corner = 0; corner < 8; ++corner) {
+                f.stencil[corner] = static_cast<std::uint32_t>(st.node[corner]);
+                f.weight[corner] = profile * st.weight[corner];
+                f.weight_sum += f.weight[corner];
+              }
+              if (distance == depth) f.weight_sum = 1.0;  // exactly: the pure mirror's shift is the shift itself
             }
             forced_[c].push_back(f);
             break;
           }
-          if (inside || near < 0) continue;
-          // Surface layer (header): a fluid node forced to the linear profile from the surface to x_o.
-          ForcedNode f;
-          f.node = static_cast<std::uint32_t>(node);
-          f.particle = near;
-          const auto d = spheres_.displacement(x, static_cast<std::size_t>(near));
-          const double delta = near_r - R;
-          std::array<double, 3> xo{};
-          for (int a = 0; a < 3; ++a) xo[a] = spheres_.centres[near][a] + d[a] * (near_r + h) / near_r;
-          // x_o inside a neighbour (a gap narrower than h): the profile is not known there, so no slip.
-          if (!inside_any(xo)) set_stencil(f, xo, k, -delta / (delta + h));
-          forced_[c].push_back(f);
         }
     fluid_count_[c] = static_cast<std::size_t>(
         std::count(fluid_[c].begin() + grid_.owned_begin(), fluid_[c].begin() + grid_.owned_end(), 1));
@@ -206,7 +180,7 @@ void Solver::substage(double dt, double gamma, double zeta, bool first) {
     for (int c = 0; c < 3; ++c) {
       Field& a = work_.c[c];
       // Desired velocities before the mean-gradient shift s = alpha dt g (the
-      // shift adds -weight_sum s to each: -s at a mirror node, whose weights sum to 1).
+      // shift adds -weight_sum s to each: -s at a pure mirror node, whose weights sum to 1).
       const auto& forced = forced_[c];
       desired_.resize(forced.size());
       for (std::size_t m = 0; m < forced.size(); ++m) {
@@ -289,7 +263,7 @@ double Solver::max_solid_velocity() const {
   double m = 0.0;
   for (int c = 0; c < 3; ++c)
     for (const auto& f : forced_[c])
-      if (!f.mirrored && !fluid_[c][f.node]) m = std::max(m, std::abs(u_.c[c][f.node]));
+      if (!f.mirrored) m = std::max(m, std::abs(u_.c[c][f.node]));
   return comm_.max(m);
 }
 

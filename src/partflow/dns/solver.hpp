@@ -17,13 +17,21 @@
 //              (r_m = 2R - r) and u(x_m) trilinear, so that the linear profile
 //              between node and mirror point vanishes on the true surface
 //              (the "reversed" interior velocity of PUReIBM); u_d = 0 deeper.
-//   surface layer (mirror, surface_layer > 0): a fluid node at distance delta < surface_layer h outside a
-//              surface is forced too, to u_d = delta / (delta + h) u(x_o), x_o at h further out along the
-//              radius: the linear profile between the surface (no slip) and x_o. Without it a fluid node a
-//              few hundredths of h off the surface is free, with the forced node behind it mirrored from
-//              about h out, and at cell Reynolds numbers above about 10 (Re_m = 100 at D/dx = 10-20) a
-//              grid-scale oscillation at that node grows at a rate of about 0.3 |u| / h, faster than
-//              viscosity damps it, until the run diverges (docs/validation/prdns.md, "Session 7").
+//              With mirror_distance = l > 0 a node shallower than l h takes its
+//              point at l h outside instead, u_d = -(depth / (l h)) u(x_m): the
+//              same linear profile through zero on the surface, read where the
+//              trilinear stencil is (nearly) all fluid. The pure mirror point of
+//              a node a few hundredths of h deep sits on the surface, so its
+//              stencil holds the node itself and its forced neighbours: a
+//              sign-reversing feedback through which, above a cell Reynolds
+//              number of about 10 (Re_m = 100 at D/dx = 10-20), a grid-scale
+//              oscillation at the adjacent fluid node grew at about 0.3 |u| / h
+//              until the run diverged. l = 1 removes it and halves the Stokes
+//              error at D/dx = 20 (docs/validation/prdns.md, "Session 7"); the
+//              same stabilisation as the image points of ghost-cell methods kept
+//              a distance from the surface (Mittal et al. 2008, J. Comput. Phys.
+//              227:4825, section 2.2, where the image point's stencil must not
+//              hold the ghost node).
 // The force on particle I is -rho_f sum_{nodes of I} f_IB h^3 (forcing impulse
 // per step over dt; the rate of change of the enclosed fluid momentum, zero at
 // steady state, is not added). Because g acts on solid nodes too, this is the
@@ -69,7 +77,7 @@ struct SolverSettings {
   double cfl = 0.5;              // dt <= cfl h / max(|u|+|v|+|w|)
   double viscous_number = 0.15;  // dt <= viscous_number h^2 / nu (RK3 limit ~0.209 in 3D)
   int forcing_iterations = 1;    // force + project passes per substage (1: PUReIBM's single pass)
-  double surface_layer = 0.0;  // mirror only: fluid nodes closer than this (in h) to a surface are forced too (0: none)
+  double mirror_distance = 0.0;  // least distance (in h) of the mirror point outside the surface (0: r_m = 2R - r)
   ViscousScheme viscous = ViscousScheme::explicit_rk3;  // crank_nicolson: no viscous limit on dt
 };
 
@@ -77,11 +85,10 @@ struct SolverSettings {
 struct ForcedNode {
   std::uint32_t node = 0;                  // grid index of the node
   std::int32_t particle = -1;              // owning sphere
-  bool mirrored = false;                   // desired velocity from the stencil below (else 0)
-  std::array<std::uint32_t, 8> stencil{};  // trilinear stencil of the mirror (or outer) point, same component
-  std::array<double, 8> weight{};          // u_d = -sum weight u: the mirror's trilinear weights, or minus the
-                                           // outer point's scaled by delta / (delta + h) (surface layer)
-  double weight_sum = 1.0;  // sum of `weight` (1 for a mirror node): a uniform shift s moves u_d by -weight_sum s
+  bool mirrored = false;                   // desired velocity from the mirror point (else 0)
+  std::array<std::uint32_t, 8> stencil{};  // trilinear stencil of the mirror point (same component)
+  std::array<double, 8> weight{};          // u_d = -sum weight u: the trilinear weights times depth / distance
+  double weight_sum = 1.0;                 // sum of `weight`: a uniform shift s moves u_d by -weight_sum s
 };
 
 class Solver {

@@ -50,9 +50,9 @@ std::vector<BadDnsInput> bad_dns_inputs() {
        {"dns.particles.file", "\"a.csv\"", "only with"}},
       {"[dns.particles]\nrelax = true\n", {"dns.particles.relax", "\"random\" or \"file\""}},
       {"[dns.particles]\narrangement = \"random\"\nrelax_time = 0\n", {"dns.particles.relax_time", "0 < relax_time"}},
-      {"[dns.numerics]\nsurface_layer = 0.6\n", {"dns.numerics.surface_layer", "0.6", "0 <= surface_layer <= 0.5"}},
-      {"[dns.numerics]\nimmersed_boundary = \"staircase\"\nsurface_layer = 0.05\n",
-       {"dns.numerics.surface_layer", "0.05", "immersed_boundary = \"mirror\""}},
+      {"[dns.numerics]\nmirror_distance = 2\n", {"dns.numerics.mirror_distance", "2", "0 <= mirror_distance <= 1.5"}},
+      {"[dns.numerics]\nimmersed_boundary = \"staircase\"\nmirror_distance = 1\n",
+       {"dns.numerics.mirror_distance", "1", "immersed_boundary = \"mirror\""}},
   };
 }
 

@@ -268,9 +268,9 @@ fields = false
   expect_agree(p, 1e-10, 1e-12);
 }
 
-// (c) The same assembly with a thick surface layer (0.3 dx): the layer nodes' outer stencils reach across
-// the slab boundaries too.
-TEST(DnsMpi, SurfaceLayerOneVsTwoRanks) {
+// (c) The same assembly with the mirror points kept 1.5 dx outside (the farthest they reach): their
+// stencils cross the slab boundaries too.
+TEST(DnsMpi, MirrorDistanceOneVsTwoRanks) {
   const Pair p = run_both(R"([dns.particles]
 arrangement = "random"
 count = 12
@@ -282,7 +282,7 @@ convection = true
 [dns.grid]
 cells_per_diameter = 6
 [dns.numerics]
-surface_layer = 0.3
+mirror_distance = 1.5
 [dns.run]
 end_time = 0.05
 steady_rate = 0
@@ -290,7 +290,7 @@ sample_every = 10
 [dns.output]
 fields = false
 )",
-                          "random_layer");
+                          "random_mirror");
   if (!world().root()) return;
   EXPECT_TRUE(straddles(p.cs, p.slab));
   expect_agree(p, 1e-10, 1e-12);
