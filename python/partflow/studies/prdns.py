@@ -319,6 +319,43 @@ def read_box(runs_dir):
     return rows
 
 
+MIRROR_COLUMNS = ["phi", "re_m", "cells_per_diameter", "realisations", "F", "F_se", "F_values", "pure_values",
+                  "tenneti", "beetstra", "hill_koch_ladd", "kf_W2", "kf_W2_se", "slides_kf_W2", "b_par", "b_par_se",
+                  "slides_b_par", "diss_over_pi", "diss_over_pi_se", "commit"]
+
+
+def _seed_drags(d, seeds):
+    """F of each seed's summary.json in run directory d ("diverged" where the run left none)."""
+    out = []
+    for k in seeds:
+        path = os.path.join(d, f"seed_{k}", "summary.json")
+        out.append(f"{_s(json.load(open(path)), 'drag'):.4g}" if os.path.exists(path) else "diverged")
+    return " ".join(out)
+
+
+def read_mirror(runs_dir):
+    """The MIRROR_POINTS (mirror_distance = MIRROR_DISTANCE), with the same seeds' F of the pure mirror."""
+    rows = []
+    for phi, re, dx in MIRROR_POINTS:
+        path = os.path.join(runs_dir, _name_random(phi, re, dx, MIRROR_DISTANCE), "realisations.json")
+        if not os.path.exists(path):
+            continue
+        j = json.load(open(path))
+        r = j["reference"]
+        row = dict(phi=phi, re_m=re, cells_per_diameter=j["derived"]["cells_per_diameter"],
+                   realisations=j["realisations"], tenneti=r["tenneti_2011"],
+                   beetstra=r["beetstra_2007_total_force"], hill_koch_ladd=r["hill_koch_ladd_2001"],
+                   slides_kf_W2=r["slides_kf_over_W2"], slides_b_par=r["slides_b11"],
+                   F_values=" ".join(f"{v:.4g}" for v in j["quantities"]["drag"]["values"]),
+                   pure_values=_seed_drags(os.path.join(runs_dir, _name_random(phi, re, dx)), j["seeds"]),
+                   commit=j.get("build", {}).get("git_commit", "unknown"))
+        for col, key in (("F", "drag"), ("kf_W2", "k_f_over_W2"), ("b_par", "slip_frame.b_par"),
+                         ("diss_over_pi", "budget_dissipation_over_pi")):
+            row[col], row[col + "_se"], _ = _q(j, key)
+        rows.append(row)
+    return rows
+
+
 SINGLE_COLUMNS = ["re", "box_over_D", "cells_per_diameter", "F", "schiller_naumann", "steady", "commit"]
 
 
@@ -479,7 +516,7 @@ def _pct(a, b):
     return f"{100.0 * (a / b - 1.0):+.1f}%"
 
 
-def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel, box_rows=()):
+def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel, box_rows=(), mirror_rows=()):
     L = []
     w = L.append
     w("# PR-DNS over (phi, Re_m): random assemblies and the single sphere (issue 13, rungs 6, 7, 9, 10)")
@@ -525,6 +562,24 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel,
               f"{r['F_values']} | {coarse} | {ext_txt} | {r['tenneti']:.4g} | {_pct(r['F'], r['tenneti'])} | "
               f"{ext_pct} | {r['beetstra']:.4g} | {r['hill_koch_ladd']:.4g} | {'yes' if within else 'no'} | "
               f"{bracket} |")
+        w("")
+    if mirror_rows:
+        w(f"### Re_m = 100 with the mirror point kept {MIRROR_DISTANCE:g} dx outside (`mirror_distance`, session 7)")
+        w("")
+        w("The same assemblies (seeds 1-5) as the pure-mirror runs, whose F per seed is in the last column "
+          "(\"diverged\": the run stopped with a non-finite drag). Standard error over the realisations.")
+        w("")
+        w("| phi | Re_m | D/dx | n | F +- SE | per seed | Tenneti 2011 | vs Tenneti | Beetstra 2007 | HKL 2001 | "
+          "k_f/abs(W)^2 | slides | b_par | slides | dissipation/Pi | pure mirror, per seed |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in sorted(mirror_rows, key=lambda r: (float(r["cells_per_diameter"]), float(r["phi"]))):
+            w(f"| {float(r['phi']):g} | {float(r['re_m']):g} | {float(r['cells_per_diameter']):.3g} | "
+              f"{int(r['realisations'])} | {_pm(float(r['F']), float(r['F_se']), 4)} | {r['F_values']} | "
+              f"{float(r['tenneti']):.4g} | {_pct(float(r['F']), float(r['tenneti']))} | {float(r['beetstra']):.4g} | "
+              f"{float(r['hill_koch_ladd']):.4g} | {_pm(float(r['kf_W2']), float(r['kf_W2_se']))} | "
+              f"{float(r['slides_kf_W2']):.3g} | {_pm(float(r['b_par']), float(r['b_par_se']))} | "
+              f"{float(r['slides_b_par']):.3g} | {_pm(float(r['diss_over_pi']), float(r['diss_over_pi_se']))} | "
+              f"{r['pure_values']} |")
         w("")
     if box_rows:
         w("### Stokes limit: box size and least gap (D/dx = 10)")
@@ -647,22 +702,26 @@ def report(args):
         res_rows = read_csv(os.path.join(args.data, "resolution.csv"))
         single_rows = read_csv(os.path.join(args.data, "single_sphere.csv"))
         box_rows = read_csv(os.path.join(args.data, "box.csv"))
+        mirror_rows = read_csv(os.path.join(args.data, "mirror.csv"))
     else:
         random_rows, res_rows, single_rows = read_random(args.runs), read_resolution(args.runs), read_single(args.runs)
         box_rows = read_box(args.runs)
         write_csv(os.path.join(args.data, "box.csv"), box_rows, BOX_COLUMNS)
+        mirror_rows = read_mirror(args.runs)
+        write_csv(os.path.join(args.data, "mirror.csv"), mirror_rows, MIRROR_COLUMNS)
         write_csv(os.path.join(args.data, "random.csv"), random_rows, RANDOM_COLUMNS)
         write_csv(os.path.join(args.data, "resolution.csv"), res_rows, RESOLUTION_COLUMNS)
         write_csv(os.path.join(args.data, "single_sphere.csv"), single_rows, SINGLE_COLUMNS)
     for r in single_rows:
         if isinstance(r.get("steady"), str):
             r["steady"] = r["steady"] == "True"
-    commits = sorted({str(r.get("commit")) for r in random_rows + res_rows + single_rows + list(box_rows)})
+    commits = sorted({str(r.get("commit")) for r in random_rows + res_rows + single_rows + list(box_rows) +
+                      list(mirror_rows)})
     prov = dict(date=datetime.date.today().isoformat(), commits=", ".join(commits) or "none")
     figures(random_rows, res_rows, args.figures)
     out_dir = os.path.dirname(os.path.abspath(args.out))
     text = report_markdown(random_rows, res_rows, single_rows, prov, os.path.relpath(args.figures, out_dir),
-                           os.path.relpath(args.data, out_dir), box_rows)
+                           os.path.relpath(args.data, out_dir), box_rows, mirror_rows)
     if args.notes and os.path.exists(args.notes):
         text += "\n" + open(args.notes).read()
     with open(args.out, "w") as f:
