@@ -54,6 +54,8 @@ RESOLUTION_POINTS = [(0.3, 20.0, 30), (0.4, 20.0, 30), (0.4, 0.01, 30), (0.4, 10
 # the same assemblies as the points without it.
 MIRROR_DISTANCE = 1.0
 MIRROR_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20)]
+# ... and the single sphere at Re = 100 (rung 6), (Re, L/D, D/dx), read into the rung-6 table.
+MIRROR_SINGLE = [(100.0, 4, 12), (100.0, 4, 16)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
 SINGLE_SPHERE = [(1.0, 4, 8), (1.0, 6, 8), (1.0, 8, 8), (100.0, 4, 12), (100.0, 4, 16), (100.0, 6, 16),
                  (100.0, 4, 24), (100.0, 6, 24)]
@@ -95,8 +97,8 @@ def _name_random(phi, re, dx, mirror=0.0):
     return f"random_phi{int(round(phi * 100)):02d}_re{re:g}_dx{dx}" + (f"_mirror{mirror:g}" if mirror > 0 else "")
 
 
-def _name_single(re, L, dx):
-    return f"single_re{re:g}_L{L}_dx{dx}"
+def _name_single(re, L, dx, mirror=0.0):
+    return f"single_re{re:g}_L{L}_dx{dx}" + (f"_mirror{mirror:g}" if mirror > 0 else "")
 
 
 def _run_keys(re):
@@ -130,8 +132,8 @@ def random_case(phi, re, dx, study_dir, runs_dir, realisations=REALISATIONS, mir
     return name, text
 
 
-def single_case(re, L, dx, study_dir, runs_dir):
-    name = _name_single(re, L, dx)
+def single_case(re, L, dx, study_dir, runs_dir, mirror=0.0):
+    name = _name_single(re, L, dx, mirror)
     phi = math.pi / (6.0 * L ** 3)
     # Re = 1: the images' Stokes-like flow relaxes on L^2/(4 pi^2 nu), so the largest box needs ~10 D^2/nu;
     # Re = 100: the drag still swings by 1-2% at 30 D/U (wakes of the images), so 60 D/U, second half averaged.
@@ -143,7 +145,9 @@ def single_case(re, L, dx, study_dir, runs_dir):
             f"# partflow dns {study_dir}/{name}.toml --out {runs_dir}/{name} --threads 1\n"
             f"[dns.particles]\narrangement = \"simple_cubic\"\nsolid_fraction = {phi:.12g}\n"
             f"[dns.fluid]\nre_m = {re:g}\nconvection = true\ndirection = [1.0, 0.8, 0.6]\n"
-            f"[dns.grid]\ncells_per_diameter = {dx}\n[dns.run]\n{run}[dns.output]\nfields = false\n")
+            f"[dns.grid]\ncells_per_diameter = {dx}\n" +
+            (f"[dns.numerics]\nmirror_distance = {mirror:g}\n" if mirror > 0 else "") +
+            f"[dns.run]\n{run}[dns.output]\nfields = false\n")
     return name, text
 
 
@@ -182,6 +186,9 @@ def plan(study_dir, runs_dir):
         out.append((name, text, _cost("random", (phi, re, dx)) * REALISATIONS))
     for re, L, dx in SINGLE_SPHERE:
         name, text = single_case(re, L, dx, study_dir, runs_dir)
+        out.append((name, text, _cost("single", (re, L, dx))))
+    for re, L, dx in MIRROR_SINGLE:
+        name, text = single_case(re, L, dx, study_dir, runs_dir, mirror=MIRROR_DISTANCE)
         out.append((name, text, _cost("single", (re, L, dx))))
     for phi, n, gap in BOX_POINTS:
         name, text = box_case(phi, n, gap, study_dir, runs_dir)
@@ -356,17 +363,18 @@ def read_mirror(runs_dir):
     return rows
 
 
-SINGLE_COLUMNS = ["re", "box_over_D", "cells_per_diameter", "F", "schiller_naumann", "steady", "commit"]
+SINGLE_COLUMNS = ["re", "box_over_D", "cells_per_diameter", "mirror_distance", "F", "schiller_naumann", "steady",
+                  "commit"]
 
 
 def read_single(runs_dir):
     rows = []
-    for re, L, dx in SINGLE_SPHERE:
-        path = os.path.join(runs_dir, _name_single(re, L, dx), "summary.json")
+    for re, L, dx, m in [p + (0.0,) for p in SINGLE_SPHERE] + [p + (MIRROR_DISTANCE,) for p in MIRROR_SINGLE]:
+        path = os.path.join(runs_dir, _name_single(re, L, dx, m), "summary.json")
         if not os.path.exists(path):
             continue
         j = json.load(open(path))
-        rows.append(dict(re=re, box_over_D=L, cells_per_diameter=dx, F=_s(j, "drag"),
+        rows.append(dict(re=re, box_over_D=L, cells_per_diameter=dx, mirror_distance=m, F=_s(j, "drag"),
                          schiller_naumann=1.0 + 0.15 * re ** 0.687, steady=j["steady"],
                          commit=j.get("build", {}).get("git_commit", "unknown")))
     return rows
@@ -659,14 +667,20 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel,
     w("## Rung 6: one sphere against Schiller & Naumann (1933)")
     w("")
     if single_rows:
-        w("| Re | L/D | D/dx | F | Schiller-Naumann | F/SN - 1 | steady |")
-        w("|---|---|---|---|---|---|---|")
-        for r in sorted(single_rows, key=lambda r: (r["re"], r["cells_per_diameter"], r["box_over_D"])):
-            w(f"| {r['re']:g} | {r['box_over_D']:g} | {r['cells_per_diameter']:g} | {r['F']:.4g} | "
-              f"{r['schiller_naumann']:.4g} | {_pct(r['F'], r['schiller_naumann'])} | {r['steady']} |")
+        w("`mirror_distance` (session 7; 0: the pure mirror point, docs/dns.md).")
         w("")
-        for re, dx in sorted({(r["re"], r["cells_per_diameter"]) for r in single_rows}):
-            base = sorted((r for r in single_rows if r["re"] == re and r["cells_per_diameter"] == dx),
+        w("| Re | L/D | D/dx | mirror_distance | F | Schiller-Naumann | F/SN - 1 | steady |")
+        w("|---|---|---|---|---|---|---|---|")
+        for r in single_rows:
+            r["mirror_distance"] = _num(r.get("mirror_distance")) or 0.0  # CSVs before session 7: none
+        for r in sorted(single_rows, key=lambda r: (r["re"], r["mirror_distance"], r["cells_per_diameter"],
+                                                    r["box_over_D"])):
+            w(f"| {r['re']:g} | {r['box_over_D']:g} | {r['cells_per_diameter']:g} | {r['mirror_distance']:g} | "
+              f"{r['F']:.4g} | {r['schiller_naumann']:.4g} | {_pct(r['F'], r['schiller_naumann'])} | {r['steady']} |")
+        w("")
+        for re, dx, m in sorted({(r["re"], r["cells_per_diameter"], r["mirror_distance"]) for r in single_rows}):
+            base = sorted((r for r in single_rows
+                           if r["re"] == re and r["cells_per_diameter"] == dx and r["mirror_distance"] == m),
                           key=lambda r: r["box_over_D"])
             if len(base) >= 2:
                 Ls = np.array([r["box_over_D"] for r in base])
