@@ -39,7 +39,7 @@ constexpr const char* dns_help =
     "  [dns.fluid]     density (kg/m^3), viscosity (Pa s), re_m, convection (false: Stokes equations)\n"
     "  [dns.grid]      cells_per_diameter (D/dx), cells (arrangement \"none\")\n"
     "  [dns.numerics]  immersed_boundary = \"mirror\" | \"staircase\", cfl, viscous_number,\n"
-    "                  forcing_iterations, mirror_distance (dx; 1 for Re_m >= 50 on coarse grids)\n"
+    "                  forcing_iterations, mirror_distance (dx; 1 when Re_m dx / ((1 - phi) D) >= 3)\n"
     "  [dns.run]       end_time (D^2/nu), steady_rate, max_steps, sample_every, average_from, threads,\n"
     "                  checkpoint_every (steps)\n"
     "  [dns.output]    fields (true: write fields.h5/.xdmf)\n\n"
@@ -210,7 +210,8 @@ int DnsCommand::run() const {
         cs.solid_fraction, cfg.re_m, cfg.convection ? "Navier-Stokes" : "Stokes (no convection)");
   if (!o.quiet && comm.parallel())
     std::fprintf(stderr, "  %d MPI ranks: z-slabs of the %d planes (rank 0 writes)\n", comm.size(), cs.grid.n[2]);
-  if (!o.quiet && cfg.convection && cfg.mirror_distance == 0.0 && cfg.ib == dns::ImmersedBoundary::mirror) {
+  if (!o.quiet && cfg.convection && cfg.mirror_distance == 0.0 && cfg.ib == dns::ImmersedBoundary::mirror &&
+      !cs.spheres.centres.empty()) {
     // Above a cell Reynolds number of about 3 a fluid node hugging a surface can grow a grid-scale
     // oscillation until the run diverges (solver.hpp, mirror_distance; docs/validation/prdns.md, session 7).
     const double cell_re = cfg.re_m / (1.0 - cs.solid_fraction) * cs.grid.h / cfg.diameter;

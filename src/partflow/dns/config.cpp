@@ -239,8 +239,11 @@ DnsConfig load_dns_config(const std::string& text, const std::string& source) {
     c.mirror_distance = s.number("mirror_distance", c.mirror_distance, 0.0, 1.5, false,
                                  "0 <= mirror_distance <= 1.5 (in dx, at most the forcing band; 0: r_m = 2R - r)");
     if (c.mirror_distance > 0.0 && c.ib != ImmersedBoundary::mirror)
-      throw DnsConfigError(source + ": dns.numerics.mirror_distance = " + std::to_string(c.mirror_distance) +
-                           " needs immersed_boundary = \"mirror\" (the staircase has no mirror points)");
+      throw DnsConfigError(source + ": dns.numerics.mirror_distance = " + [&] {
+        std::ostringstream v;
+        v << c.mirror_distance;
+        return v.str();
+      }() + " needs immersed_boundary = \"mirror\" (the staircase has no mirror points)");
   }
   {
     Section s(sub(dns, "run", source), "dns.run", source,

@@ -348,11 +348,14 @@ Integration integrate(const DnsConfig& cfg, Solver& solver, const FlowStatistics
       out.samples.push_back(stats.measure(solver));
       const Sample& s = out.samples.back();
       if (!std::isfinite(s.drag_mean) || !std::isfinite(s.k_f))
-        throw FlowDiverged(
-            "the flow diverged at step " + std::to_string(solver.steps()) +
-                " (non-finite drag or k_f); with convection on a coarse grid set dns.numerics.mirror_distance = "
-                "1 (docs/dns.md), otherwise lower dns.numerics.cfl or viscous_number",
-            out.samples);
+        throw FlowDiverged("the flow diverged at step " + std::to_string(solver.steps()) +
+                               " (non-finite drag or k_f); " +
+                               (solver.settings().convection && solver.settings().ib == ImmersedBoundary::mirror &&
+                                        solver.settings().mirror_distance == 0.0
+                                    ? "with convection set dns.numerics.mirror_distance = 1 (docs/dns.md), or "
+                                    : "") +
+                               "lower dns.numerics.cfl or viscous_number",
+                           out.samples);
       if (cfg.steady_rate > 0 && out.samples.size() >= 2 && s.drag_mean != 0.0) {
         // Steady when |dF/dt| / F < steady_rate (per D^2/nu) for five samples in a row.
         const Sample& p = out.samples[out.samples.size() - 2];
@@ -487,6 +490,7 @@ nlohmann::json run_dns(const DnsConfig& cfg, const std::string& out_dir, const D
                   {"forced_nodes", forced},
                   {"mpi_ranks", comm.size()},
                   {"fft_threads", solver.fft_threads()},
+                  {"mirror_distance", cs.settings.mirror_distance},
                   {"immersed_boundary", cfg.ib == ImmersedBoundary::mirror ? "mirror" : "staircase"},
                   {"convection", cfg.convection},
                   {"viscous", cfg.viscous == ViscousScheme::crank_nicolson ? "implicit" : "explicit"},

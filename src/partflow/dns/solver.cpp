@@ -38,6 +38,11 @@ Solver::Solver(const Grid& grid, const SphereAssembly& spheres, const SolverSett
     for (int a = 0; a < 3; ++a)
       if (std::abs(grid_.length(a) - spheres_.box) > 1e-9 * spheres_.box)
         throw std::invalid_argument("the sphere box and the grid box differ");
+  // Points beyond the forcing band would reach past the ghost planes of a slab (3 h: parallel.hpp).
+  static_assert(2.0 * mirror_band <= ghost_planes);
+  if (!(settings_.mirror_distance >= 0.0 && settings_.mirror_distance <= mirror_band))
+    throw std::invalid_argument("mirror_distance " + std::to_string(settings_.mirror_distance) +
+                                " is outside 0 <= mirror_distance <= 1.5 (the forcing band, in h)");
   force_.assign(spheres_.centres.size(), {0, 0, 0});
   if (!spheres_.centres.empty()) fluid_fraction_ = 1.0 - spheres_.solid_fraction();
   build_forcing();

@@ -24,14 +24,15 @@
 //              a node a few hundredths of h deep sits on the surface, so its
 //              stencil holds the node itself and its forced neighbours: a
 //              sign-reversing feedback through which, above a cell Reynolds
-//              number of about 10 (Re_m = 100 at D/dx = 10-20), a grid-scale
-//              oscillation at the adjacent fluid node grew at about 0.3 |u| / h
-//              until the run diverged. l = 1 removes it and halves the Stokes
-//              error at D/dx = 20 (docs/validation/prdns.md, "Session 7"); the
-//              same stabilisation as the image points of ghost-cell methods kept
-//              a distance from the surface (Mittal et al. 2008, J. Comput. Phys.
-//              227:4825, section 2.2, where the image point's stencil must not
-//              hold the ghost node).
+//              number |<W>| h / nu of about 3 (Re_m = 100 at D/dx = 10-20,
+//              Re_m = 20 at D/dx = 10 and phi = 0.4), a grid-scale oscillation at
+//              the adjacent fluid node grew at a rate of about 0.3 |u| / h until
+//              the run diverged. l = 1 removes it and halves the Stokes error at
+//              D/dx = 20 (docs/validation/prdns.md, "Session 7"). At l = 1 a node
+//              on a diagonal ray can still be a corner of its own stencil, but
+//              with a weight below about 0.005 after the depth / distance factor.
+//              Image points are kept off the surface for the same reason in
+//              ghost-cell methods (Mittal et al. 2008, J. Comput. Phys. 227:4825).
 // The force on particle I is -rho_f sum_{nodes of I} f_IB h^3 (forcing impulse
 // per step over dt; the rate of change of the enclosed fluid momentum, zero at
 // steady state, is not added). Because g acts on solid nodes too, this is the

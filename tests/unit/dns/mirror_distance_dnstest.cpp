@@ -109,9 +109,9 @@ TEST(DnsMirrorDistance, ShallowNodesReadTheLinearProfileOneDxOutside) {
 }
 
 TEST(DnsMirrorDistance, HalvesTheStokesErrorOfASimpleCubicArrayAtTwentyCellsPerDiameter) {
-  // Zick & Homsy phi = 0.125 (K = 4.292) at D/dx = 20: K/K_ZH - 1 = +1.2% with the pure mirror, +0.6% with
-  // l = 1 (docs/validation/prdns.md, "Session 7"; with the sphere off the grid's symmetry +0.9-1.2% and
-  // +0.3-0.5%).
+  // Zick & Homsy phi = 0.125 (K = 4.292) at D/dx = 20: K/K_ZH - 1 = +1.31% with the pure mirror, +0.74%
+  // with l = 1 (docs/validation/prdns.md, "Session 7"; with the sphere off the grid's symmetry +0.9-1.2%
+  // and +0.3-0.6%).
   const DnsConfig cfg = load_dns_config(
       "[dns.particles]\nsolid_fraction = 0.125\n[dns.grid]\ncells_per_diameter = 20\n"
       "[dns.run]\nend_time = 2.0\nsteady_rate = 1e-5\n",
