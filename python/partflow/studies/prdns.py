@@ -53,7 +53,7 @@ RESOLUTION_POINTS = [(0.3, 20.0, 30), (0.4, 20.0, 30), (0.4, 0.01, 30), (0.4, 10
 # Re_m = 100 diverge (docs/validation/prdns.md, "Session 7"). (phi, Re_m, D/dx), five realisations each,
 # the same assemblies as the points without it.
 MIRROR_DISTANCE = 1.0
-MIRROR_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20)]
+MIRROR_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20), (0.1, 100.0, 20), (0.3, 100.0, 20)]
 # ... and the single sphere at Re = 100 (rung 6), (Re, L/D, D/dx), read into the rung-6 table.
 MIRROR_SINGLE = [(100.0, 4, 12), (100.0, 4, 16)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
