@@ -60,7 +60,7 @@ try:
     plan = study.plan(cases, runs)
     check(len(files) == len(plan) == 2 * len(study.RANDOM_POINTS) + len(study.RESOLUTION_POINTS) +
           len(study.SINGLE_SPHERE) + len(study.BOX_POINTS) + len(study.MIRROR_POINTS) +
-          len(study.MIRROR_SINGLE),
+          len(study.MIRROR_SINGLE) + len(study.MIRROR_FINE),
           f"cases writes every case of the plan ({len(files)} files)")
     named = all(f"--out {runs}/{name}" in command and f"{cases}/{name}.toml" in command
                 for name, _, command, _ in plan)

@@ -54,6 +54,8 @@ RESOLUTION_POINTS = [(0.3, 20.0, 30), (0.4, 20.0, 30), (0.4, 0.01, 30), (0.4, 10
 # the same assemblies as the points without it.
 MIRROR_DISTANCE = 1.0
 MIRROR_POINTS = [(0.2, 100.0, COARSE_DX), (0.4, 100.0, 20), (0.2, 100.0, 20), (0.1, 100.0, 20), (0.3, 100.0, 20)]
+# One realisation (seed 1) on a finer grid, for the resolution at Re_m = 100.
+MIRROR_FINE = [(0.4, 100.0, 30)]
 # ... and the single sphere at Re = 100 (rung 6), (Re, L/D, D/dx), read into the rung-6 table.
 MIRROR_SINGLE = [(100.0, 4, 12), (100.0, 4, 16)]
 # Rung 6: one sphere, tilted mean flow, boxes L/D with grids D/dx.
@@ -184,6 +186,9 @@ def plan(study_dir, runs_dir):
     for phi, re, dx in MIRROR_POINTS:
         name, text = random_case(phi, re, dx, study_dir, runs_dir, mirror=MIRROR_DISTANCE)
         out.append((name, text, _cost("random", (phi, re, dx)) * REALISATIONS))
+    for phi, re, dx in MIRROR_FINE:
+        name, text = random_case(phi, re, dx, study_dir, runs_dir, realisations=1, mirror=MIRROR_DISTANCE)
+        out.append((name, text, _cost("random", (phi, re, dx))))
     for re, L, dx in SINGLE_SPHERE:
         name, text = single_case(re, L, dx, study_dir, runs_dir)
         out.append((name, text, _cost("single", (re, L, dx))))
@@ -343,11 +348,22 @@ def _seed_drags(d, seeds):
 def read_mirror(runs_dir):
     """The MIRROR_POINTS (mirror_distance = MIRROR_DISTANCE), with the same seeds' F of the pure mirror."""
     rows = []
-    for phi, re, dx in MIRROR_POINTS:
-        path = os.path.join(runs_dir, _name_random(phi, re, dx, MIRROR_DISTANCE), "realisations.json")
-        if not os.path.exists(path):
+    for phi, re, dx in MIRROR_POINTS + MIRROR_FINE:
+        d = os.path.join(runs_dir, _name_random(phi, re, dx, MIRROR_DISTANCE))
+        path = os.path.join(d, "realisations.json")
+        if not os.path.exists(path) and os.path.exists(os.path.join(d, "summary.json")):
+            # One realisation (MIRROR_FINE): its summary as a realisation set of one.
+            one = json.load(open(os.path.join(d, "summary.json")))
+            j = dict(reference=one["reference"], derived=one["derived"], realisations=1, seeds=[1],
+                     build=one.get("build", {}),
+                     quantities={k: dict(mean=_s(one, p), stderr=math.nan, count=1, values=[_s(one, p)])
+                                 for k, p in (("drag", "drag"), ("k_f_over_W2", "k_f_over_W2"),
+                                              ("slip_frame.b_par", "slip_frame.b_par"),
+                                              ("budget_dissipation_over_pi", "budget_dissipation_over_pi"))})
+        elif not os.path.exists(path):
             continue
-        j = json.load(open(path))
+        else:
+            j = json.load(open(path))
         r = j["reference"]
         row = dict(phi=phi, re_m=re, cells_per_diameter=j["derived"]["cells_per_diameter"],
                    realisations=j["realisations"], tenneti=r["tenneti_2011"],
