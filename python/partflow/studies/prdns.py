@@ -337,11 +337,18 @@ MIRROR_COLUMNS = ["phi", "re_m", "cells_per_diameter", "realisations", "F", "F_s
 
 
 def _seed_drags(d, seeds):
-    """F of each seed's summary.json in run directory d ("diverged" where the run left none)."""
+    """F of each seed's summary.json in run directory d: "diverged" where the seed's run started and left no
+    summary and no checkpoint (a stopped run leaves checkpoint.json: "stopped"), "-" where it was not run."""
     out = []
     for k in seeds:
-        path = os.path.join(d, f"seed_{k}", "summary.json")
-        out.append(f"{_s(json.load(open(path)), 'drag'):.4g}" if os.path.exists(path) else "diverged")
+        seed_dir = os.path.join(d, f"seed_{k}")
+        path = os.path.join(seed_dir, "summary.json")
+        if os.path.exists(path):
+            out.append(f"{_s(json.load(open(path)), 'drag'):.4g}")
+        elif os.path.exists(os.path.join(seed_dir, "checkpoint.json")):
+            out.append("stopped")
+        else:
+            out.append("diverged" if os.path.isdir(seed_dir) else "-")
     return " ".join(out)
 
 
@@ -591,7 +598,8 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel,
         w(f"### Re_m = 100 with the mirror point kept {MIRROR_DISTANCE:g} dx outside (`mirror_distance`, session 7)")
         w("")
         w("The same assemblies (seeds 1-5) as the pure-mirror runs, whose F per seed is in the last column "
-          "(\"diverged\": the run stopped with a non-finite drag). Standard error over the realisations.")
+          "(\"diverged\": the run stopped with a non-finite drag; \"-\": not run). Standard error over the "
+          "realisations.")
         w("")
         w("| phi | Re_m | D/dx | n | F +- SE | per seed | Tenneti 2011 | vs Tenneti | Beetstra 2007 | HKL 2001 | "
           "k_f/abs(W)^2 | slides | b_par | slides | dissipation/Pi | pure mirror, per seed |")
