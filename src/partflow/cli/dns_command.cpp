@@ -223,13 +223,20 @@ int DnsCommand::run() const {
   }
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
+  // The rate is measured from the first report on, so that a resumed run's ETA does not count the
+  // simulated time of the runs before it.
+  double t_first = -1.0;
+  auto first = start;
   dns::DnsProgress progress = [&](std::int64_t steps, double t, double t_end, double drag) {
     const auto now = std::chrono::steady_clock::now();
+    if (t_first < 0.0) t_first = t, first = now;
     if (o.quiet || now - last < std::chrono::seconds(2)) return;
     last = now;
     const double el = std::chrono::duration<double>(now - start).count();
+    const double rate_time = std::chrono::duration<double>(now - first).count();
+    const double eta = t > t_first ? rate_time * (t_end - t) / (t - t_first) : 0.0;
     std::fprintf(stderr, "\r  step %lld  t = %.4g / %.4g D^2/nu  F = %.5g  elapsed %.0f s  ETA <= %.0f s   ",
-                 static_cast<long long>(steps), t, t_end, drag, el, t > 0 ? el * (t_end - t) / t : 0.0);
+                 static_cast<long long>(steps), t, t_end, drag, el, eta);
   };
   std::signal(SIGINT, on_dns_signal);
   std::signal(SIGTERM, on_dns_signal);
