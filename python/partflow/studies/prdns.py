@@ -336,6 +336,11 @@ MIRROR_COLUMNS = ["phi", "re_m", "cells_per_diameter", "realisations", "F", "F_s
                   "slides_b_par", "diss_over_pi", "diss_over_pi_se", "commit"]
 
 
+# (column, quantity of realisations.json / summary.json) of the mirror table.
+MIRROR_QUANTITIES = (("F", "drag"), ("kf_W2", "k_f_over_W2"), ("b_par", "slip_frame.b_par"),
+                     ("diss_over_pi", "budget_dissipation_over_pi"))
+
+
 def _seed_drags(d, seeds):
     """F of each seed's summary.json in run directory d: "diverged" where the seed's run started and left no
     summary and no checkpoint (a stopped run leaves checkpoint.json: "stopped"), "-" where it was not run."""
@@ -363,10 +368,8 @@ def read_mirror(runs_dir):
             one = json.load(open(os.path.join(d, "summary.json")))
             j = dict(reference=one["reference"], derived=one["derived"], realisations=1, seeds=[1],
                      build=one.get("build", {}),
-                     quantities={k: dict(mean=_s(one, p), stderr=math.nan, count=1, values=[_s(one, p)])
-                                 for k, p in (("drag", "drag"), ("k_f_over_W2", "k_f_over_W2"),
-                                              ("slip_frame.b_par", "slip_frame.b_par"),
-                                              ("budget_dissipation_over_pi", "budget_dissipation_over_pi"))})
+                     quantities={key: dict(mean=_s(one, key), stderr=math.nan, count=1, values=[_s(one, key)])
+                                 for _, key in MIRROR_QUANTITIES})
         elif not os.path.exists(path):
             continue
         else:
@@ -379,8 +382,7 @@ def read_mirror(runs_dir):
                    F_values=" ".join(f"{v:.4g}" for v in j["quantities"]["drag"]["values"]),
                    pure_values=_seed_drags(os.path.join(runs_dir, _name_random(phi, re, dx)), j["seeds"]),
                    commit=j.get("build", {}).get("git_commit", "unknown"))
-        for col, key in (("F", "drag"), ("kf_W2", "k_f_over_W2"), ("b_par", "slip_frame.b_par"),
-                         ("diss_over_pi", "budget_dissipation_over_pi")):
+        for col, key in MIRROR_QUANTITIES:
             row[col], row[col + "_se"], _ = _q(j, key)
         rows.append(row)
     return rows
@@ -695,8 +697,6 @@ def report_markdown(random_rows, res_rows, single_rows, prov, fig_rel, data_rel,
         w("")
         w("| Re | L/D | D/dx | mirror_distance | F | Schiller-Naumann | F/SN - 1 | steady |")
         w("|---|---|---|---|---|---|---|---|")
-        for r in single_rows:
-            r["mirror_distance"] = _num(r.get("mirror_distance")) or 0.0  # CSVs before session 7: none
         for r in sorted(single_rows, key=lambda r: (r["re"], r["mirror_distance"], r["cells_per_diameter"],
                                                     r["box_over_D"])):
             w(f"| {r['re']:g} | {r['box_over_D']:g} | {r['cells_per_diameter']:g} | {r['mirror_distance']:g} | "
@@ -753,6 +753,7 @@ def report(args):
     for r in single_rows:
         if isinstance(r.get("steady"), str):
             r["steady"] = r["steady"] == "True"
+        r["mirror_distance"] = _num(r.get("mirror_distance")) or 0.0  # CSVs before session 7: none
     commits = sorted({str(r.get("commit")) for r in random_rows + res_rows + single_rows + list(box_rows) +
                       list(mirror_rows)})
     prov = dict(date=datetime.date.today().isoformat(), commits=", ".join(commits) or "none")

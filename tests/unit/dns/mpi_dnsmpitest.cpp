@@ -230,6 +230,15 @@ std::string simple_cubic_stokes(double end_time, int sample_every, bool fields) 
          "\n[dns.output]\nfields = " + (fields ? "true" : "false") + "\n";
 }
 
+/// A random assembly of 12 spheres at phi = 0.1 with convection, Re_m = 20, D/dx = 6 (24 planes), for
+/// end_time D^2/nu; `numerics` is a [dns.numerics] section or empty.
+std::string random_convection(double end_time, const std::string& numerics) {
+  return "[dns.particles]\narrangement = \"random\"\ncount = 12\nsolid_fraction = 0.1\nseed = 3\n"
+         "[dns.fluid]\nre_m = 20.0\nconvection = true\n[dns.grid]\ncells_per_diameter = 6\n" +
+         numerics + "[dns.run]\nend_time = " + std::to_string(end_time) +
+         "\nsteady_rate = 0\nsample_every = 10\n[dns.output]\nfields = false\n";
+}
+
 // (b) Stokes flow through a simple cubic array, D/dx = 8 (13 planes: slabs of 7 and 6): the sphere
 // at the box centre is cut by the slab boundary at z = 7 h. Every number of summary.json (F, g, k_f,
 // R_ij, b_ij, dissipation, Pi, the budgets, surface slip, the surface-stress forces, L_par) agrees.
@@ -244,24 +253,7 @@ TEST(DnsMpi, SimpleCubicStokesOneVsTwoRanks) {
 // (a) A random assembly of 12 spheres with convection at Re_m = 20, D/dx = 6 (24 planes, 12 + 12),
 // a few hundred steps: several spheres are cut by the slab boundaries.
 TEST(DnsMpi, RandomAssemblyWithConvectionOneVsTwoRanks) {
-  const Pair p = run_both(R"([dns.particles]
-arrangement = "random"
-count = 12
-solid_fraction = 0.1
-seed = 3
-[dns.fluid]
-re_m = 20.0
-convection = true
-[dns.grid]
-cells_per_diameter = 6
-[dns.run]
-end_time = 0.15
-steady_rate = 0
-sample_every = 10
-[dns.output]
-fields = false
-)",
-                          "random_re20");
+  const Pair p = run_both(random_convection(0.15, ""), "random_re20");
   if (!world().root()) return;
   EXPECT_TRUE(straddles(p.cs, p.slab));
   EXPECT_GE(p.one["steps"].get<int>(), 150);
@@ -271,26 +263,7 @@ fields = false
 // (c) The same assembly with the mirror points kept 1.5 dx outside (the farthest they reach): their
 // stencils cross the slab boundaries too.
 TEST(DnsMpi, MirrorDistanceOneVsTwoRanks) {
-  const Pair p = run_both(R"([dns.particles]
-arrangement = "random"
-count = 12
-solid_fraction = 0.1
-seed = 3
-[dns.fluid]
-re_m = 20.0
-convection = true
-[dns.grid]
-cells_per_diameter = 6
-[dns.numerics]
-mirror_distance = 1.5
-[dns.run]
-end_time = 0.05
-steady_rate = 0
-sample_every = 10
-[dns.output]
-fields = false
-)",
-                          "random_mirror");
+  const Pair p = run_both(random_convection(0.05, "[dns.numerics]\nmirror_distance = 1.5\n"), "random_mirror");
   if (!world().root()) return;
   EXPECT_TRUE(straddles(p.cs, p.slab));
   expect_agree(p, 1e-10, 1e-12);
